@@ -1,0 +1,10 @@
+add_library(scatter_core
+  collision_service.cpp
+  host_integrator.cpp
+  impulse.cpp
+  mass_properties.cpp
+  shape.cpp
+  simulation.cpp
+)
+target_link_libraries(scatter_core PUBLIC scatter_geometry)
+target_compile_options(scatter_core PRIVATE ${SCATTER_WARNINGS})

@@ -1,0 +1,178 @@
+#include "core/collision_service.h"
+
+#include <algorithm>
+#include <numeric>
+#include <stdexcept>
+#include <utility>
+
+#include "core/impulse.h"
+#include "geometry/chain_contact.h"
+#include "geometry/orientation_test.h"
+#include "geometry/relative_distance_test.h"
+
+namespace scatter {
+namespace {
+
+// Everything the hierarchy needs of one body at its current pose, computed once per call.
+struct Placement {
+  Mat3 rotation;  // b^T
+  Vec3 sphereCenter;
+  double sphereRadius;
+  CylinderInertial cylinder;
+  Vec3 axis;
+};
+
+using PairList = std::vector<std::pair<BodyId, BodyId>>;
+
+// Sweep and prune along inertial x over the bounding spheres. Output sorted by (a, b), so
+// everything after it is independent of how the sweep visited the pairs.
+PairList broadphasePairs(const std::vector<Placement>& placed) {
+  const int n = static_cast<int>(placed.size());
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  auto lower = [&](int i) { return placed[i].sphereCenter.x() - placed[i].sphereRadius; };
+  std::sort(order.begin(), order.end(), [&](int i, int j) {
+    const double li = lower(i), lj = lower(j);
+    return li < lj || (li == lj && i < j);
+  });
+  PairList pairs;
+  for (int u = 0; u < n; ++u) {
+    const int i = order[u];
+    const double upper = placed[i].sphereCenter.x() + placed[i].sphereRadius;
+    for (int v = u + 1; v < n && lower(order[v]) <= upper; ++v) {
+      const int j = order[v];
+      pairs.emplace_back(std::min(i, j), std::max(i, j));
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
+PairList allPairs(int n) {
+  PairList pairs;
+  pairs.reserve(static_cast<std::size_t>(n) * (n - 1) / 2);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) pairs.emplace_back(i, j);
+  return pairs;
+}
+
+}  // namespace
+
+HierarchyCounters& HierarchyCounters::operator+=(const HierarchyCounters& o) {
+  for (auto [mine, theirs] : {std::pair{&broadphase, &o.broadphase},
+                              std::pair{&relativeDistance, &o.relativeDistance},
+                              std::pair{&orientation, &o.orientation},
+                              std::pair{&element, &o.element}}) {
+    mine->pairsIn += theirs->pairsIn;
+    mine->pairsPassed += theirs->pairsPassed;
+  }
+  return *this;
+}
+
+CollisionService::CollisionService(CollisionSettings settings) : settings_(settings) {
+  if (!(settings_.restitution >= 0.0 && settings_.restitution <= 1.0))
+    throw std::invalid_argument("restitution must be in [0, 1]");
+  if (settings_.maxSweeps < 1) throw std::invalid_argument("maxSweeps must be at least 1");
+}
+
+BodyId CollisionService::addBody(std::shared_ptr<const Shape> shape, const MassProperties& mass) {
+  if (!shape) throw std::invalid_argument("addBody: null shape");
+  bodies_.push_back({std::move(shape), mass});
+  return static_cast<BodyId>(bodies_.size() - 1);
+}
+
+std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> states,
+                                                    HierarchyCounters* countersOut) const {
+  const int n = bodyCount();
+  if (static_cast<int>(states.size()) != n)
+    throw std::invalid_argument("findContacts: one state per registered body expected");
+  const HierarchySwitches& on = settings_.switches;
+
+  std::vector<Placement> placed(n);
+  for (int i = 0; i < n; ++i) {
+    const Shape& shape = *bodies_[i].shape;
+    Placement& p = placed[i];
+    p.rotation = rotationBodyToInertial(states[i]);
+    p.sphereCenter = states[i].positionInertial + p.rotation * shape.boundingSphere.centerBody;
+    p.sphereRadius = shape.boundingSphere.radius;
+    p.cylinder = placeCylinder(shape.boundingCylinder, states[i].positionInertial, p.rotation);
+    p.axis = p.rotation.col(0);  // n_axis = b^T e_x [3]
+  }
+
+  HierarchyCounters counters;
+  const PairList pairs = on.broadphase ? broadphasePairs(placed) : allPairs(n);
+  counters.broadphase.pairsIn = static_cast<std::uint64_t>(n) * (n > 0 ? n - 1 : 0) / 2;
+  counters.broadphase.pairsPassed = pairs.size();
+
+  std::vector<Contact> contacts;
+  for (const auto& [i, j] : pairs) {
+    const Placement& a = placed[i];
+    const Placement& b = placed[j];
+    if (on.relativeDistanceTest) {
+      ++counters.relativeDistance.pairsIn;
+      if (!relativeDistanceTest(a.sphereCenter, a.sphereRadius, b.sphereCenter, b.sphereRadius))
+        continue;
+      ++counters.relativeDistance.pairsPassed;
+    }
+    const Shape& shapeA = *bodies_[i].shape;
+    const Shape& shapeB = *bodies_[j].shape;
+    if (on.orientationTest && !(shapeA.isCentredSphere && shapeB.isCentredSphere)) {
+      ++counters.orientation.pairsIn;
+      if (!orientationTest(a.cylinder, b.cylinder)) continue;
+      ++counters.orientation.pairsPassed;
+    }
+    ++counters.element.pairsIn;
+    const auto element =
+        chainContact({&shapeA.chain, states[i].positionInertial, a.axis},
+                     {&shapeB.chain, states[j].positionInertial, b.axis});
+    if (!element) continue;
+    ++counters.element.pairsPassed;
+    contacts.push_back({i, j, element->point, element->normal, element->depth,
+                        element->touchingPairs});
+  }
+  if (countersOut) *countersOut = counters;
+  return contacts;
+}
+
+CollisionReport CollisionService::collide(std::span<BodyState> states) {
+  CollisionReport report;
+  report.contacts = findContacts(states, &report.counters);
+  totals_ += report.counters;
+  if (report.contacts.empty()) return report;
+
+  // Attitudes do not change during the impulses: one b per body involved.
+  std::vector<Mat3> dcm(bodies_.size());
+  for (const Contact& c : report.contacts) {
+    dcm[c.bodyA] = rotationBodyToInertial(states[c.bodyA]).transpose();
+    dcm[c.bodyB] = rotationBodyToInertial(states[c.bodyB]).transpose();
+  }
+  for (int sweep = 0; sweep < settings_.maxSweeps; ++sweep) {
+    bool anyApplied = false;
+    for (std::size_t k = 0; k < report.contacts.size(); ++k) {
+      const Contact& c = report.contacts[k];
+      const ContactImpulse r = resolveContact(
+          states[c.bodyA], bodies_[c.bodyA].mass, dcm[c.bodyA], states[c.bodyB],
+          bodies_[c.bodyB].mass, dcm[c.bodyB], c.pointInertial, c.normalInertial,
+          settings_.restitution);
+      if (!r.applied) continue;
+      anyApplied = true;
+      report.impulses.push_back(
+          {static_cast<int>(k), c.bodyA, c.bodyB, r.approachSpeed, r.impulse, sweep});
+    }
+    report.sweeps = sweep + 1;
+    if (!anyApplied) return report;
+  }
+  // The bound was reached: say whether something still approaches.
+  for (const Contact& c : report.contacts) {
+    BodyState a = states[c.bodyA], b = states[c.bodyB];
+    if (resolveContact(a, bodies_[c.bodyA].mass, dcm[c.bodyA], b, bodies_[c.bodyB].mass,
+                       dcm[c.bodyB], c.pointInertial, c.normalInertial, settings_.restitution)
+            .applied) {
+      report.sweepLimitReached = true;
+      break;
+    }
+  }
+  return report;
+}
+
+}  // namespace scatter

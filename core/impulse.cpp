@@ -1,0 +1,34 @@
+#include "core/impulse.h"
+
+#include "geometry/tolerances.h"
+
+namespace scatter {
+
+ContactImpulse resolveContact(BodyState& a, const MassProperties& massA, const Mat3& dcmA,
+                              BodyState& b, const MassProperties& massB, const Mat3& dcmB,
+                              const Vec3& pointInertial, const Vec3& normal, double restitution) {
+  const Vec3 normalA = -normal;  // [18]
+  const Vec3& normalB = normal;
+  const Vec3 armInertialA = pointInertial - a.positionInertial;
+  const Vec3 armInertialB = pointInertial - b.positionInertial;
+  const Vec3 armA = impulseMomentArm(dcmA, armInertialA, normalA);
+  const Vec3 armB = impulseMomentArm(dcmB, armInertialB, normalB);
+
+  ContactImpulse result;
+  result.approachSpeed = approachSpeed(normalA, a.velocityInertial, armA, a.omegaBody, normalB,
+                                       b.velocityInertial, armB, b.omegaBody);
+  const double velocityScale = a.velocityInertial.norm() + b.velocityInertial.norm() +
+                               a.omegaBody.norm() * armInertialA.norm() +
+                               b.omegaBody.norm() * armInertialB.norm();
+  if (!(result.approachSpeed > tolerance::kApproachSpeed * velocityScale)) return result;
+
+  result.impulse = impulseMagnitude(restitution, result.approachSpeed, massA.inverseMass,
+                                    massB.inverseMass, armA, massA.inverseInertiaBody, armB,
+                                    massB.inverseInertiaBody);
+  result.applied = true;
+  applyImpulse(a, massA, result.impulse, normalA, armA);
+  applyImpulse(b, massB, result.impulse, normalB, armB);
+  return result;
+}
+
+}  // namespace scatter

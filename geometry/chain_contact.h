@@ -1,0 +1,48 @@
+// Stage 3 of the decision hierarchy for two sphere chains: the paper's element test
+// (model.md [8]-[11]) over every sphere pair, with the averaged contact.
+//
+// Contract: inertial frame. A chain is placed by its body origin (the c.g.) and its unit
+// axis a = b^T e_x [3]. When one or more sphere pairs touch, the contact point is the average
+// of their points [10] and the normal the average of their normals [11], renormalised; if
+// those normals cancel (the average is shorter than 1e-9 per pair), the normal of the deepest
+// pair is used. Depth is the largest pair overlap. Coincident sphere centres use
+// chainFallbackNormal. Touching counts as contact.
+#pragma once
+
+#include <optional>
+
+#include "geometry/sphere_chain.h"
+#include "geometry/types.h"
+
+namespace scatter {
+
+struct ChainPlacement {
+  const SphereChain* chain = nullptr;
+  Vec3 origin = Vec3::Zero();  // body origin (c.g.), inertial
+  Vec3 axis = Vec3::UnitX();   // body x axis, inertial, unit
+};
+
+struct ElementContact {
+  Vec3 point = Vec3::Zero();
+  Vec3 normal = Vec3::UnitZ();  // unit, B's outward normal, B towards A
+  double depth = 0.0;
+  int touchingPairs = 0;
+};
+
+// Fallback for coincident sphere centres: the direction from B's c.g. to A's c.g. when those
+// differ by more than kCoincidentCenters of `lengthScale`; otherwise the bodies are concentric,
+// no direction is preferred, and the inertial +z axis is taken (the impulse law [36] then acts
+// only if the bodies approach along it).
+Vec3 chainFallbackNormal(const Vec3& originA, const Vec3& originB, double lengthScale);
+
+// The pruned element test: B's spheres are placed in A's axial frame once, those farther from
+// A's axis than they could reach are dropped, and the rest are compared only with A's spheres
+// in their axial window. Same answer as chainContactAllPairs up to rounding.
+std::optional<ElementContact> chainContact(const ChainPlacement& a, const ChainPlacement& b);
+
+// The plain all-pairs loop, [8]-[11] written as in the paper: the oracle for tests and the
+// baseline for bench/.
+std::optional<ElementContact> chainContactAllPairs(const ChainPlacement& a,
+                                                   const ChainPlacement& b);
+
+}  // namespace scatter

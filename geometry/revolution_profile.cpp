@@ -1,0 +1,242 @@
+#include "geometry/revolution_profile.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace scatter {
+namespace {
+
+struct Segment2 {
+  double x0, r0, x1, r1;
+};
+
+// The closed meridian boundary: the profile plus the drops from its end points to the axis.
+std::vector<Segment2> boundarySegments(const RevolutionProfile& profile) {
+  const auto& p = profile.points;
+  std::vector<Segment2> segments;
+  segments.reserve(p.size() + 1);
+  if (p.front().r > 0.0) segments.push_back({p.front().x, 0.0, p.front().x, p.front().r});
+  for (std::size_t i = 0; i + 1 < p.size(); ++i)
+    segments.push_back({p[i].x, p[i].r, p[i + 1].x, p[i + 1].r});
+  if (p.back().r > 0.0) segments.push_back({p.back().x, p.back().r, p.back().x, 0.0});
+  return segments;
+}
+
+double distanceToSegment(double x, double r, const Segment2& s) {
+  const double dx = s.x1 - s.x0, dr = s.r1 - s.r0;
+  const double len2 = dx * dx + dr * dr;
+  double t = 0.0;
+  if (len2 > 0.0) t = std::clamp(((x - s.x0) * dx + (r - s.r0) * dr) / len2, 0.0, 1.0);
+  return std::hypot(x - (s.x0 + t * dx), r - (s.r0 + t * dr));
+}
+
+// Distance from the meridian point (x, r) to the union of the chain's spheres (<= 0 inside).
+// The chain is sorted by x, so the search walks outwards from x and stops once no sphere
+// further along the axis can be nearer.
+double distanceToChain(const SphereChain& chain, double x, double r) {
+  const auto& xs = chain.x;
+  const int n = chain.size();
+  const int start = static_cast<int>(std::lower_bound(xs.begin(), xs.end(), x) - xs.begin());
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = start; k < n; ++k) {
+    if (xs[k] - x - chain.maxRadius > best) break;
+    best = std::min(best, std::hypot(x - xs[k], r) - chain.radius[k]);
+  }
+  for (int k = start - 1; k >= 0; --k) {
+    if (x - xs[k] - chain.maxRadius > best) break;
+    best = std::min(best, std::hypot(x - xs[k], r) - chain.radius[k]);
+  }
+  return best;
+}
+
+}  // namespace
+
+void validateProfile(const RevolutionProfile& profile) {
+  const auto& p = profile.points;
+  if (p.size() < 2) throw std::invalid_argument("profile needs at least two points");
+  double maxR = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::string where = "profile point " + std::to_string(i);
+    if (!std::isfinite(p[i].x) || !std::isfinite(p[i].r))
+      throw std::invalid_argument(where + ": not finite");
+    if (p[i].r < 0.0) throw std::invalid_argument(where + ": negative radius");
+    if (i > 0 && p[i].x < p[i - 1].x)
+      throw std::invalid_argument(where + ": x decreases (points must be in increasing x)");
+    maxR = std::max(maxR, p[i].r);
+  }
+  if (!(p.back().x > p.front().x)) throw std::invalid_argument("profile has zero length");
+  if (!(maxR > 0.0)) throw std::invalid_argument("profile has no positive radius");
+}
+
+double profileRadius(const RevolutionProfile& profile, double x) {
+  const auto& p = profile.points;
+  if (x < p.front().x || x > p.back().x) return 0.0;
+  double r = 0.0;
+  for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+    if (x < p[i].x || x > p[i + 1].x) continue;
+    const double dx = p[i + 1].x - p[i].x;
+    const double t = dx > 0.0 ? (x - p[i].x) / dx : 1.0;
+    r = std::max(r, p[i].r + t * (p[i + 1].r - p[i].r));
+  }
+  return r;
+}
+
+double chainDeviation(const RevolutionProfile& profile, const SphereChain& chain) {
+  const std::vector<Segment2> segments = boundarySegments(profile);
+  // Samples closer than 1/64 of the smallest sphere radius: the distance is 1-Lipschitz along
+  // the boundary, so the sampled maximum is below the true one by at most half a sample step.
+  double minRadius = chain.maxRadius;
+  for (double rho : chain.radius) minRadius = std::min(minRadius, rho);
+  const double step = minRadius / 64.0;
+  double deviation = 0.0;
+  for (const Segment2& s : segments) {
+    const double len = std::hypot(s.x1 - s.x0, s.r1 - s.r0);
+    const int samples = std::max(1, static_cast<int>(std::ceil(len / step)));
+    for (int i = 0; i <= samples; ++i) {
+      const double t = static_cast<double>(i) / samples;
+      const double x = s.x0 + t * (s.x1 - s.x0), r = s.r0 + t * (s.r1 - s.r0);
+      deviation = std::max(deviation, distanceToChain(chain, x, r));
+    }
+  }
+  return deviation;
+}
+
+ChainFit chainFromProfile(const RevolutionProfile& profile, int sphereCount) {
+  validateProfile(profile);
+  if (sphereCount < 1 || sphereCount > kMaxChainSpheres)
+    throw std::invalid_argument("sphere count must be between 1 and " +
+                                std::to_string(kMaxChainSpheres));
+  const std::vector<Segment2> segments = boundarySegments(profile);
+  const double x0 = profile.points.front().x, x1 = profile.points.back().x;
+  const double cell = (x1 - x0) / sphereCount;
+  std::vector<ChainSphere> spheres;
+  spheres.reserve(sphereCount);
+  for (int k = 0; k < sphereCount; ++k) {
+    const double x = x0 + (k + 0.5) * cell;
+    double rho = std::numeric_limits<double>::infinity();
+    for (const Segment2& s : segments) rho = std::min(rho, distanceToSegment(x, 0.0, s));
+    // A centre on a point where the profile touches the axis (an interior r = 0) inscribes
+    // nothing; that part of the body is thinner than any sphere, and the deviation says so.
+    if (rho > 0.0) spheres.push_back({x, rho});
+  }
+  if (spheres.empty()) throw std::invalid_argument("profile admits no inscribed sphere");
+  ChainFit fit;
+  fit.chain = makeSphereChain(std::move(spheres));
+  fit.maxDeviation = chainDeviation(profile, fit.chain);
+  return fit;
+}
+
+ChainFit chainFromProfileTolerance(const RevolutionProfile& profile, double tolerance) {
+  validateProfile(profile);
+  if (!std::isfinite(tolerance) || tolerance <= 0.0)
+    throw std::invalid_argument("tolerance must be positive and finite");
+  // Exponential search for a count that meets the tolerance, then bisection for the fewest.
+  // The deviation falls with N but not strictly monotonically, so the answer is the fewest
+  // that bisection finds, and is always verified.
+  int hi = 1;
+  ChainFit best = chainFromProfile(profile, hi);
+  while (best.maxDeviation > tolerance) {
+    if (hi >= kMaxChainSpheres)
+      throw std::invalid_argument("tolerance " + std::to_string(tolerance) + " m needs more than " +
+                                  std::to_string(kMaxChainSpheres) + " spheres");
+    hi = std::min(2 * hi, kMaxChainSpheres);
+    best = chainFromProfile(profile, hi);
+  }
+  int lo = hi / 2;  // fails (or is 0)
+  while (hi - lo > 1) {
+    const int mid = lo + (hi - lo) / 2;
+    ChainFit fit = chainFromProfile(profile, mid);
+    if (fit.maxDeviation <= tolerance) {
+      hi = mid;
+      best = std::move(fit);
+    } else {
+      lo = mid;
+    }
+  }
+  return best;
+}
+
+namespace {
+
+// Three-point Gauss-Legendre on [a, b]: exact for polynomials up to degree 5, which covers
+// r^4 and r^2 x^2 when r is linear (profile segments) or r^2 quadratic (sphere caps).
+template <class F>
+void integrateGauss3(double a, double b, F&& f) {
+  static constexpr std::array<double, 3> node = {-0.7745966692414834, 0.0, 0.7745966692414834};
+  static constexpr std::array<double, 3> weight = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+  const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
+  for (int i = 0; i < 3; ++i) f(mid + half * node[i], half * weight[i]);
+}
+
+struct RevolutionMoments {
+  double volume = 0.0, firstMoment = 0.0, axialR4 = 0.0, secondMomentX = 0.0;
+  void add(double x, double r2, double w) {
+    volume += w * r2;
+    firstMoment += w * r2 * x;
+    axialR4 += w * r2 * r2;
+    secondMomentX += w * r2 * x * x;
+  }
+  RevolutionMassProperties finish() const {
+    const double pi = 3.14159265358979323846;
+    RevolutionMassProperties m;
+    m.volume = pi * volume;
+    m.centroidX = firstMoment / volume;
+    // Disc slices: dIxx = (pi/2) r^4 dx, dIyy = (pi/4) r^4 dx + pi r^2 x^2 dx (about x = 0).
+    m.axialInertia = 0.5 * pi * axialR4;
+    const double transverseAtOrigin = 0.25 * pi * axialR4 + pi * secondMomentX;
+    m.transverseInertia = transverseAtOrigin - m.volume * m.centroidX * m.centroidX;
+    return m;
+  }
+};
+
+}  // namespace
+
+RevolutionMassProperties revolutionMassProperties(const RevolutionProfile& profile) {
+  validateProfile(profile);
+  RevolutionMoments moments;
+  const auto& p = profile.points;
+  for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+    const double dx = p[i + 1].x - p[i].x;
+    if (dx <= 0.0) continue;
+    integrateGauss3(p[i].x, p[i + 1].x, [&](double x, double w) {
+      const double r = p[i].r + (x - p[i].x) / dx * (p[i + 1].r - p[i].r);
+      moments.add(x, r * r, w);
+    });
+  }
+  return moments.finish();
+}
+
+RevolutionMassProperties chainMassProperties(const SphereChain& chain) {
+  // Between breakpoints the envelope r^2(x) = max_k (rho_k^2 - (x - x_k)^2) is one sphere's
+  // quadratic, so Gauss3 is exact there. Breakpoints: sphere ends and the crossings of every
+  // two spheres whose axial extents overlap.
+  const int n = chain.size();
+  std::vector<double> cuts;
+  for (int k = 0; k < n; ++k) {
+    cuts.push_back(chain.x[k] - chain.radius[k]);
+    cuts.push_back(chain.x[k] + chain.radius[k]);
+    for (int l = k + 1; l < n && chain.x[l] - chain.x[k] <= 2.0 * chain.maxRadius; ++l) {
+      const double dx = chain.x[l] - chain.x[k];
+      if (dx <= 0.0) continue;
+      // rho_k^2 - (x - x_k)^2 = rho_l^2 - (x - x_l)^2 is linear in x.
+      const double rk2 = chain.radius[k] * chain.radius[k], rl2 = chain.radius[l] * chain.radius[l];
+      cuts.push_back(0.5 * (chain.x[k] + chain.x[l]) + 0.5 * (rk2 - rl2) / dx);
+    }
+  }
+  std::sort(cuts.begin(), cuts.end());
+  RevolutionMoments moments;
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+    if (!(cuts[i + 1] > cuts[i])) continue;
+    integrateGauss3(cuts[i], cuts[i + 1], [&](double x, double w) {
+      const double r = envelopeRadius(chain, x);
+      moments.add(x, r * r, w);
+    });
+  }
+  return moments.finish();
+}
+
+}  // namespace scatter

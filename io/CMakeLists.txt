@@ -1,0 +1,2 @@
+add_library(scatter_io INTERFACE)
+target_link_libraries(scatter_io INTERFACE scatter_core)
