@@ -1,10 +1,15 @@
 add_library(scatter_geometry
   bounding_volumes.cpp
   chain_contact.cpp
+  enclosing_sphere.cpp
+  fcl_geometry.cpp
+  mesh_bounds.cpp
+  mesh_topology.cpp
   orientation_test.cpp
   revolution_profile.cpp
   sphere_chain.cpp
+  triangle_mesh.cpp
 )
 target_include_directories(scatter_geometry PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(scatter_geometry PUBLIC Eigen3::Eigen)
+target_link_libraries(scatter_geometry PUBLIC Eigen3::Eigen PRIVATE fcl)
 target_compile_options(scatter_geometry PRIVATE ${SCATTER_WARNINGS})
