@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
 #include "core/impulse.h"
 #include "geometry/chain_contact.h"
+#include "geometry/fcl_geometry.h"
 #include "geometry/orientation_test.h"
 #include "geometry/relative_distance_test.h"
 
@@ -19,8 +21,25 @@ struct Placement {
   Vec3 sphereCenter;
   double sphereRadius;
   CylinderInertial cylinder;
-  Vec3 axis;
+  Vec3 chainOrigin;  // the chain's origin and axis, inertial (chain shapes)
+  Vec3 chainAxis;
 };
+
+// The element test (model.md section 1, stage 3): sphere pairs for two chains, FCL for meshes
+// and mixed pairs.
+std::optional<ElementContact> elementTest(const Shape& shapeA, const Placement& a,
+                                          const BodyState& stateA, const Shape& shapeB,
+                                          const Placement& b, const BodyState& stateB) {
+  if (shapeA.model == ElementModel::kSphereChain && shapeB.model == ElementModel::kSphereChain)
+    return chainContact({&shapeA.chain, a.chainOrigin, a.chainAxis},
+                        {&shapeB.chain, b.chainOrigin, b.chainAxis});
+  auto fclPose = [](const Shape& shape, const Placement& p, const BodyState& state) {
+    if (shape.model == ElementModel::kMesh) return FclPose{state.positionInertial, p.rotation};
+    return FclPose{p.chainOrigin, p.rotation * shape.chainFrameBody};
+  };
+  return fclContact(shapeA.fclGeometry(), fclPose(shapeA, a, stateA), shapeB.fclGeometry(),
+                    fclPose(shapeB, b, stateB));
+}
 
 using PairList = std::vector<std::pair<BodyId, BodyId>>;
 
@@ -96,7 +115,8 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
     p.sphereCenter = states[i].positionInertial + p.rotation * shape.boundingSphere.centerBody;
     p.sphereRadius = shape.boundingSphere.radius;
     p.cylinder = placeCylinder(shape.boundingCylinder, states[i].positionInertial, p.rotation);
-    p.axis = p.rotation.col(0);  // n_axis = b^T e_x [3]
+    p.chainOrigin = states[i].positionInertial + p.rotation * shape.chainOriginBody;
+    p.chainAxis = p.rotation * shape.chainFrameBody.col(0);  // n_axis = b^T e_x [3]
   }
 
   HierarchyCounters counters;
@@ -122,9 +142,7 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
       ++counters.orientation.pairsPassed;
     }
     ++counters.element.pairsIn;
-    const auto element =
-        chainContact({&shapeA.chain, states[i].positionInertial, a.axis},
-                     {&shapeB.chain, states[j].positionInertial, b.axis});
+    const auto element = elementTest(shapeA, a, states[i], shapeB, b, states[j]);
     if (!element) continue;
     ++counters.element.pairsPassed;
     contacts.push_back({i, j, element->point, element->normal, element->depth,
