@@ -4,6 +4,7 @@ add_library(scatter_geometry
   enclosing_sphere.cpp
   fcl_geometry.cpp
   mesh_bounds.cpp
+  mesh_profile.cpp
   mesh_topology.cpp
   orientation_test.cpp
   revolution_profile.cpp
