@@ -3,6 +3,7 @@ add_library(scatter_core
   host_integrator.cpp
   impulse.cpp
   mass_properties.cpp
+  mesh_body.cpp
   shape.cpp
   simulation.cpp
 )

@@ -1,0 +1,35 @@
+#include "core/mesh_body.h"
+
+#include <stdexcept>
+
+#include "geometry/mesh_profile.h"
+
+namespace scatter {
+
+MeshBody makeMeshBody(TriangleMesh mesh, BvhKind bvhKind) {
+  MeshBody body;
+  body.unitDensity = meshMassProperties(mesh);
+  if (!(body.unitDensity.volume > 0.0))
+    throw std::invalid_argument("mesh encloses no positive volume (open or inward?)");
+  body.centroidMesh = body.unitDensity.centroid;
+  for (Vec3& v : mesh.vertices) v -= body.centroidMesh;
+  body.principal = principalAxes(body.unitDensity.inertiaAboutCentroid);
+  body.shape = makeMeshShape(std::move(mesh), body.principal.axes, bvhKind);
+  return body;
+}
+
+MeshChainFit makeMeshChain(const MeshBody& body, double tolerance, int profileStations) {
+  const auto axis = symmetryAxis(body.principal);
+  if (!axis)
+    throw std::invalid_argument("mesh is not a body of revolution (no two principal moments agree "
+                                "to 1e-3), so it has no sphere-chain model");
+  MeshChainFit out;
+  out.axisBody = *axis;
+  out.profile = meshRadiusProfile(*body.shape->mesh, Vec3::Zero(), out.axisBody, profileStations);
+  out.fit = chainFromProfileTolerance(out.profile, tolerance);
+  const Mat3 frame = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitX(), out.axisBody).toRotationMatrix();
+  out.shape = makeChainShape(out.fit.chain, frame, Vec3::Zero());
+  return out;
+}
+
+}  // namespace scatter
