@@ -53,6 +53,86 @@ double distanceToChain(const SphereChain& chain, double x, double r) {
   return best;
 }
 
+// Distance from the meridian point (x, r) to the closed boundary. The segments are in
+// non-decreasing x (drop at the front, the profile, drop at the back), so the search starts at
+// the segments spanning x and walks outwards while a segment could still be nearer.
+double distanceToBoundary(const std::vector<Segment2>& segments, double x, double r) {
+  const int n = static_cast<int>(segments.size());
+  const int start = static_cast<int>(
+      std::lower_bound(segments.begin(), segments.end(), x,
+                       [](const Segment2& s, double value) { return s.x1 < value; }) -
+      segments.begin());
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = start; i < n && segments[i].x0 - x <= best; ++i)
+    best = std::min(best, distanceToSegment(x, r, segments[i]));
+  for (int i = start - 1; i >= 0 && x - segments[i].x1 <= best; --i)
+    best = std::min(best, distanceToSegment(x, r, segments[i]));
+  return best;
+}
+
+// Axial breakpoints of the envelope r^2(x) = max_k (rho_k^2 - (x - x_k)^2): sphere ends and
+// the crossings of every two spheres whose axial extents overlap, sorted. Between two of them
+// one sphere's quadratic is the envelope.
+std::vector<double> envelopeBreakpoints(const SphereChain& chain) {
+  const int n = chain.size();
+  std::vector<double> cuts;
+  for (int k = 0; k < n; ++k) {
+    cuts.push_back(chain.x[k] - chain.radius[k]);
+    cuts.push_back(chain.x[k] + chain.radius[k]);
+    for (int l = k + 1; l < n && chain.x[l] - chain.x[k] <= 2.0 * chain.maxRadius; ++l) {
+      const double dx = chain.x[l] - chain.x[k];
+      if (dx <= 0.0) continue;
+      // rho_k^2 - (x - x_k)^2 = rho_l^2 - (x - x_l)^2 is linear in x.
+      const double rk2 = chain.radius[k] * chain.radius[k], rl2 = chain.radius[l] * chain.radius[l];
+      cuts.push_back(0.5 * (chain.x[k] + chain.x[l]) + 0.5 * (rk2 - rl2) / dx);
+    }
+  }
+  std::sort(cuts.begin(), cuts.end());
+  return cuts;
+}
+
+// The sphere whose quadratic is the envelope at x (windowed on the sorted centres), or -1
+// where no sphere covers x.
+int envelopeSphere(const SphereChain& chain, double x) {
+  const auto& xs = chain.x;
+  const int first = static_cast<int>(
+      std::lower_bound(xs.begin(), xs.end(), x - chain.maxRadius) - xs.begin());
+  int best = -1;
+  double bestR2 = 0.0;
+  for (int k = first; k < chain.size() && xs[k] <= x + chain.maxRadius; ++k) {
+    const double dx = x - xs[k];
+    const double r2 = chain.radius[k] * chain.radius[k] - dx * dx;
+    if (r2 > bestR2) best = k, bestR2 = r2;
+  }
+  return best;
+}
+
+// Largest distance from the surface of the union of spheres (its envelope, the creases between
+// spheres included exactly) to the true boundary, sampled along each envelope arc at most
+// `step` apart.
+double envelopeToBoundary(const std::vector<Segment2>& segments, const SphereChain& chain,
+                          double step) {
+  const std::vector<double> cuts = envelopeBreakpoints(chain);
+  double deviation = 0.0;
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+    const double a = cuts[i], b = cuts[i + 1];
+    if (!(b > a)) continue;
+    const int k = envelopeSphere(chain, 0.5 * (a + b));
+    if (k < 0) continue;  // a gap between spheres
+    const double xk = chain.x[k], rho = chain.radius[k];
+    // The arc of sphere k over [a, b], by polar angle about its centre.
+    const double ta = std::acos(std::clamp((a - xk) / rho, -1.0, 1.0));
+    const double tb = std::acos(std::clamp((b - xk) / rho, -1.0, 1.0));
+    const int samples = std::max(1, static_cast<int>(std::ceil(rho * (ta - tb) / step)));
+    for (int j = 0; j <= samples; ++j) {
+      const double t = ta + (tb - ta) * j / samples;
+      deviation = std::max(
+          deviation, distanceToBoundary(segments, xk + rho * std::cos(t), rho * std::sin(t)));
+    }
+  }
+  return deviation;
+}
+
 }  // namespace
 
 void validateProfile(const RevolutionProfile& profile) {
@@ -102,7 +182,11 @@ double chainDeviation(const RevolutionProfile& profile, const SphereChain& chain
       deviation = std::max(deviation, distanceToChain(chain, x, r));
     }
   }
-  return deviation;
+  // And the other way: from the union's surface to the true one. Inscribed spheres leave the
+  // envelope's creases inside the body, and there the gap is the bump depth of model.md
+  // section 2 (rho - sqrt(rho^2 - d^2/4) for a cylinder), deeper than the distance from the
+  // true surface to the nearest sphere (sqrt(rho^2 + d^2/4) - rho).
+  return std::max(deviation, envelopeToBoundary(segments, chain, step));
 }
 
 ChainFit chainFromProfile(const RevolutionProfile& profile, int sphereCount) {
@@ -172,23 +256,30 @@ void integrateGauss3(double a, double b, F&& f) {
   for (int i = 0; i < 3; ++i) f(mid + half * node[i], half * weight[i]);
 }
 
+// Moments about a reference abscissa inside the body, not about x = 0: the parallel-axis step
+// I = I_ref - V (x_c - ref)^2 then cancels only the body's own size, not its offset from the
+// origin (about x = 0, a small body far out would lose (offset / size)^2 of its digits).
 struct RevolutionMoments {
+  explicit RevolutionMoments(double referenceX) : reference(referenceX) {}
+  double reference;
   double volume = 0.0, firstMoment = 0.0, axialR4 = 0.0, secondMomentX = 0.0;
   void add(double x, double r2, double w) {
+    const double u = x - reference;
     volume += w * r2;
-    firstMoment += w * r2 * x;
+    firstMoment += w * r2 * u;
     axialR4 += w * r2 * r2;
-    secondMomentX += w * r2 * x * x;
+    secondMomentX += w * r2 * u * u;
   }
   RevolutionMassProperties finish() const {
     const double pi = 3.14159265358979323846;
     RevolutionMassProperties m;
     m.volume = pi * volume;
-    m.centroidX = firstMoment / volume;
-    // Disc slices: dIxx = (pi/2) r^4 dx, dIyy = (pi/4) r^4 dx + pi r^2 x^2 dx (about x = 0).
+    const double centroidU = firstMoment / volume;
+    m.centroidX = reference + centroidU;
+    // Disc slices: dIxx = (pi/2) r^4 dx, dIyy = (pi/4) r^4 dx + pi r^2 u^2 dx (about the reference).
     m.axialInertia = 0.5 * pi * axialR4;
-    const double transverseAtOrigin = 0.25 * pi * axialR4 + pi * secondMomentX;
-    m.transverseInertia = transverseAtOrigin - m.volume * m.centroidX * m.centroidX;
+    const double transverseAtReference = 0.25 * pi * axialR4 + pi * secondMomentX;
+    m.transverseInertia = transverseAtReference - m.volume * centroidU * centroidU;
     return m;
   }
 };
@@ -197,8 +288,8 @@ struct RevolutionMoments {
 
 RevolutionMassProperties revolutionMassProperties(const RevolutionProfile& profile) {
   validateProfile(profile);
-  RevolutionMoments moments;
   const auto& p = profile.points;
+  RevolutionMoments moments(0.5 * (p.front().x + p.back().x));
   for (std::size_t i = 0; i + 1 < p.size(); ++i) {
     const double dx = p[i + 1].x - p[i].x;
     if (dx <= 0.0) continue;
@@ -214,21 +305,8 @@ RevolutionMassProperties chainMassProperties(const SphereChain& chain) {
   // Between breakpoints the envelope r^2(x) = max_k (rho_k^2 - (x - x_k)^2) is one sphere's
   // quadratic, so Gauss3 is exact there. Breakpoints: sphere ends and the crossings of every
   // two spheres whose axial extents overlap.
-  const int n = chain.size();
-  std::vector<double> cuts;
-  for (int k = 0; k < n; ++k) {
-    cuts.push_back(chain.x[k] - chain.radius[k]);
-    cuts.push_back(chain.x[k] + chain.radius[k]);
-    for (int l = k + 1; l < n && chain.x[l] - chain.x[k] <= 2.0 * chain.maxRadius; ++l) {
-      const double dx = chain.x[l] - chain.x[k];
-      if (dx <= 0.0) continue;
-      // rho_k^2 - (x - x_k)^2 = rho_l^2 - (x - x_l)^2 is linear in x.
-      const double rk2 = chain.radius[k] * chain.radius[k], rl2 = chain.radius[l] * chain.radius[l];
-      cuts.push_back(0.5 * (chain.x[k] + chain.x[l]) + 0.5 * (rk2 - rl2) / dx);
-    }
-  }
-  std::sort(cuts.begin(), cuts.end());
-  RevolutionMoments moments;
+  const std::vector<double> cuts = envelopeBreakpoints(chain);
+  RevolutionMoments moments(0.5 * (cuts.front() + cuts.back()));
   for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
     if (!(cuts[i + 1] > cuts[i])) continue;
     integrateGauss3(cuts[i], cuts[i + 1], [&](double x, double w) {

@@ -27,9 +27,12 @@ double profileRadius(const RevolutionProfile& profile, double x);
 
 struct ChainFit {
   SphereChain chain;
-  // Largest distance from the true surface (the profile, its end closures included) to the
-  // surface of the union of spheres, m. The spheres are inscribed, so the chain never lies
-  // outside the body and this one-sided distance is the whole deviation.
+  // Distance between the true surface (the profile, its end closures included) and the
+  // surface of the union of spheres, m, both ways (Hausdorff): the largest distance from a
+  // point of either surface to the other. Both ways are needed even though the spheres are
+  // inscribed: from the true surface the nearest sphere is sqrt(rho^2 + d^2/4) - rho away,
+  // but the union's creases lie the bump depth rho - sqrt(rho^2 - d^2/4) (model.md section 2)
+  // inside it, which is deeper.
   double maxDeviation = 0.0;
 };
 
