@@ -1,6 +1,8 @@
 #include "core/mesh_body.h"
 
+#include <cstdio>
 #include <stdexcept>
+#include <string>
 
 #include "geometry/mesh_profile.h"
 
@@ -25,7 +27,15 @@ MeshChainFit makeMeshChain(const MeshBody& body, double tolerance, int profileSt
                                 "to 1e-3), so it has no sphere-chain model");
   MeshChainFit out;
   out.axisBody = *axis;
-  out.profile = meshRadiusProfile(*body.shape->mesh, Vec3::Zero(), out.axisBody, profileStations);
+  const MeshRadiusProfile measured =
+      meshRadiusProfile(*body.shape->mesh, Vec3::Zero(), out.axisBody, profileStations);
+  if (measured.outOfRound > kMaxOutOfRound) {
+    char figure[32];
+    std::snprintf(figure, sizeof figure, "%.1f%%", 100.0 * measured.outOfRound);
+    throw std::invalid_argument(std::string("mesh is not a body of revolution: its cross-sections are ") +
+                                figure + " out of round (fins or flats), so it has no sphere-chain model");
+  }
+  out.profile = measured.profile;
   out.fit = chainFromProfileTolerance(out.profile, tolerance);
   const Mat3 frame = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitX(), out.axisBody).toRotationMatrix();
   out.shape = makeChainShape(out.fit.chain, frame, Vec3::Zero());

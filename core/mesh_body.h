@@ -31,7 +31,9 @@ struct MeshChainFit {
 };
 
 // The sphere chain of a mesh of revolution to `tolerance` (m). Throws std::invalid_argument
-// when the mesh has no symmetry axis (two principal moments equal to 1e-3 relative).
+// when the mesh has no symmetry axis (two principal moments equal to 1e-3 relative) or its
+// cross-sections are not round (kMaxOutOfRound: four fins keep two equal moments), or when
+// the tolerance cannot be met (chainFromProfileTolerance).
 // `body` is the result of makeMeshBody for the same mesh.
 MeshChainFit makeMeshChain(const MeshBody& body, double tolerance, int profileStations = 256);
 

@@ -18,7 +18,7 @@ std::optional<Vec3> symmetryAxis(const PrincipalAxes& principal, double relative
   return std::nullopt;
 }
 
-RevolutionProfile meshRadiusProfile(const TriangleMesh& meshBody, const Vec3& originBody,
+MeshRadiusProfile meshRadiusProfile(const TriangleMesh& meshBody, const Vec3& originBody,
                                     const Vec3& axisBody, int stations) {
   if (stations < 2) throw std::invalid_argument("meshRadiusProfile: at least two stations");
   const Vec3 axis = axisBody.normalized();
@@ -31,11 +31,13 @@ RevolutionProfile meshRadiusProfile(const TriangleMesh& meshBody, const Vec3& or
     lo = std::min(lo, xs[i]);
     hi = std::max(hi, xs[i]);
   }
-  RevolutionProfile profile;
+  MeshRadiusProfile out;
+  RevolutionProfile& profile = out.profile;
   profile.points.resize(stations);
+  double spread = 0.0, largest = 0.0;
   for (int s = 0; s < stations; ++s) {
     const double x = s == stations - 1 ? hi : lo + (hi - lo) * s / (stations - 1);
-    double r = 0.0;
+    double r = 0.0, rMin = std::numeric_limits<double>::infinity();
     for (const Eigen::Vector3i& t : meshBody.triangles) {
       for (int k = 0; k < 3; ++k) {
         const int i = t(k), j = t((k + 1) % 3);
@@ -46,12 +48,17 @@ RevolutionProfile meshRadiusProfile(const TriangleMesh& meshBody, const Vec3& or
         const double u = (x - xi) / (xj - xi);
         const Vec3 p = meshBody.vertices[i] + u * (meshBody.vertices[j] - meshBody.vertices[i]) -
                        originBody;
-        r = std::max(r, (p - p.dot(axis) * axis).norm());
+        const double radial = (p - p.dot(axis) * axis).norm();
+        r = std::max(r, radial);
+        rMin = std::min(rMin, radial);
       }
     }
     profile.points[s] = {x, r};
+    largest = std::max(largest, r);
+    if (s > 0 && s < stations - 1 && std::isfinite(rMin)) spread = std::max(spread, r - rMin);
   }
-  return profile;
+  out.outOfRound = largest > 0.0 ? spread / largest : 0.0;
+  return out;
 }
 
 }  // namespace scatter

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -110,8 +111,9 @@ int envelopeSphere(const SphereChain& chain, double x) {
 // Largest distance from the surface of the union of spheres (its envelope, the creases between
 // spheres included exactly) to the true boundary, sampled along each envelope arc at most
 // `step` apart.
+template <class Counted>
 double envelopeToBoundary(const std::vector<Segment2>& segments, const SphereChain& chain,
-                          double step) {
+                          double step, Counted&& counted) {
   const std::vector<double> cuts = envelopeBreakpoints(chain);
   double deviation = 0.0;
   for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
@@ -126,8 +128,9 @@ double envelopeToBoundary(const std::vector<Segment2>& segments, const SphereCha
     const int samples = std::max(1, static_cast<int>(std::ceil(rho * (ta - tb) / step)));
     for (int j = 0; j <= samples; ++j) {
       const double t = ta + (tb - ta) * j / samples;
-      deviation = std::max(
-          deviation, distanceToBoundary(segments, xk + rho * std::cos(t), rho * std::sin(t)));
+      const double x = xk + rho * std::cos(t);
+      if (!counted(x)) continue;
+      deviation = std::max(deviation, distanceToBoundary(segments, x, rho * std::sin(t)));
     }
   }
   return deviation;
@@ -165,13 +168,21 @@ double profileRadius(const RevolutionProfile& profile, double x) {
   return r;
 }
 
-double chainDeviation(const RevolutionProfile& profile, const SphereChain& chain) {
+namespace {
+
+// The two-way deviation of chainDeviation; with `sideOnly`, samples of either surface within
+// the end zones (an end radius r_e from a flat end: x < x0 + r0 or x > x1 - r1) are skipped.
+double deviationOf(const RevolutionProfile& profile, const SphereChain& chain, bool sideOnly) {
   const std::vector<Segment2> segments = boundarySegments(profile);
-  // Samples closer than 1/64 of the smallest sphere radius: the distance is 1-Lipschitz along
-  // the boundary, so the sampled maximum is below the true one by at most half a sample step.
-  double minRadius = chain.maxRadius;
-  for (double rho : chain.radius) minRadius = std::min(minRadius, rho);
-  const double step = minRadius / 64.0;
+  const double zoneLo = profile.points.front().x + (sideOnly ? profile.points.front().r : 0.0);
+  const double zoneHi = profile.points.back().x - (sideOnly ? profile.points.back().r : 0.0);
+  auto counted = [&](double x) { return !sideOnly || (x >= zoneLo && x <= zoneHi); };
+  // Samples 1/32 of the mean sphere spacing apart (and at most 2^20 along the body): the
+  // distance is 1-Lipschitz along the boundary, so the sampled maximum is below the true one
+  // by at most half a sample step, 1/64 of the spacing. (Not the smallest radius: a sphere at
+  // a sharp nose tip can be arbitrarily small.)
+  const double length = profile.points.back().x - profile.points.front().x;
+  const double step = std::max(length / (32.0 * chain.size()), length / 1048576.0);
   double deviation = 0.0;
   for (const Segment2& s : segments) {
     const double len = std::hypot(s.x1 - s.x0, s.r1 - s.r0);
@@ -179,14 +190,24 @@ double chainDeviation(const RevolutionProfile& profile, const SphereChain& chain
     for (int i = 0; i <= samples; ++i) {
       const double t = static_cast<double>(i) / samples;
       const double x = s.x0 + t * (s.x1 - s.x0), r = s.r0 + t * (s.r1 - s.r0);
-      deviation = std::max(deviation, distanceToChain(chain, x, r));
+      if (counted(x)) deviation = std::max(deviation, distanceToChain(chain, x, r));
     }
   }
   // And the other way: from the union's surface to the true one. Inscribed spheres leave the
   // envelope's creases inside the body, and there the gap is the bump depth of model.md
   // section 2 (rho - sqrt(rho^2 - d^2/4) for a cylinder), deeper than the distance from the
   // true surface to the nearest sphere (sqrt(rho^2 + d^2/4) - rho).
-  return std::max(deviation, envelopeToBoundary(segments, chain, step));
+  return std::max(deviation, envelopeToBoundary(segments, chain, step, counted));
+}
+
+}  // namespace
+
+double chainDeviation(const RevolutionProfile& profile, const SphereChain& chain) {
+  return deviationOf(profile, chain, false);
+}
+
+double chainSideDeviation(const RevolutionProfile& profile, const SphereChain& chain) {
+  return deviationOf(profile, chain, true);
 }
 
 ChainFit chainFromProfile(const RevolutionProfile& profile, int sphereCount) {
@@ -211,6 +232,7 @@ ChainFit chainFromProfile(const RevolutionProfile& profile, int sphereCount) {
   ChainFit fit;
   fit.chain = makeSphereChain(std::move(spheres));
   fit.maxDeviation = chainDeviation(profile, fit.chain);
+  fit.sideDeviation = chainSideDeviation(profile, fit.chain);
   return fit;
 }
 
@@ -221,20 +243,36 @@ ChainFit chainFromProfileTolerance(const RevolutionProfile& profile, double tole
   // Exponential search for a count that meets the tolerance, then bisection for the fewest.
   // The deviation falls with N but not strictly monotonically, so the answer is the fewest
   // that bisection finds, and is always verified.
+  // A rim or step of the profile (a convex corner off the axis) is out of reach of spheres
+  // centred on the axis: there the deviation stalls whatever N. Three doublings in a row that
+  // each gain less than 10% say so, and the search stops with that figure instead of running
+  // on to kMaxChainSpheres.
   int hi = 1;
   ChainFit best = chainFromProfile(profile, hi);
-  while (best.maxDeviation > tolerance) {
+  int stalled = 0;
+  while (best.sideDeviation > tolerance) {
+    auto unreachable = [&](const std::string& why) {
+      char figure[64];
+      std::snprintf(figure, sizeof figure, "%.3g m", best.sideDeviation);
+      return std::invalid_argument("tolerance " + std::to_string(tolerance) + " m cannot be met: " +
+                                   why + " (" + figure + " with " + std::to_string(hi) +
+                                   " spheres)");
+    };
     if (hi >= kMaxChainSpheres)
-      throw std::invalid_argument("tolerance " + std::to_string(tolerance) + " m needs more than " +
-                                  std::to_string(kMaxChainSpheres) + " spheres");
+      throw unreachable("it needs more than " + std::to_string(kMaxChainSpheres) + " spheres");
+    if (stalled >= 3)
+      throw unreachable("the deviation stalls at a rim or step of the profile that spheres "
+                        "centred on the axis cannot reach");
     hi = std::min(2 * hi, kMaxChainSpheres);
-    best = chainFromProfile(profile, hi);
+    ChainFit next = chainFromProfile(profile, hi);
+    stalled = (hi >= 16 && next.sideDeviation > 0.9 * best.sideDeviation) ? stalled + 1 : 0;
+    best = std::move(next);
   }
   int lo = hi / 2;  // fails (or is 0)
   while (hi - lo > 1) {
     const int mid = lo + (hi - lo) / 2;
     ChainFit fit = chainFromProfile(profile, mid);
-    if (fit.maxDeviation <= tolerance) {
+    if (fit.sideDeviation <= tolerance) {
       hi = mid;
       best = std::move(fit);
     } else {

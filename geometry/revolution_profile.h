@@ -34,13 +34,19 @@ struct ChainFit {
   // but the union's creases lie the bump depth rho - sqrt(rho^2 - d^2/4) (model.md section 2)
   // inside it, which is deeper.
   double maxDeviation = 0.0;
+  // The same along the side only: samples within an end radius r_e of a flat end (x < x0 + r0,
+  // x > x1 - r1) are left out. Spheres centred on the axis cannot reach the rim of a flat end:
+  // whatever N, it stays about (sqrt(2) - 1) r_e from the chain, an end effect of the paper's
+  // model that maxDeviation reports and no sphere count removes. Equal to maxDeviation for
+  // pointed or rounded ends. This is what a tolerance is held to.
+  double sideDeviation = 0.0;
 };
 
 // N spheres centred at the midpoints of N equal axial cells, each the largest sphere about
 // its centre that fits inside the closed profile.
 ChainFit chainFromProfile(const RevolutionProfile& profile, int sphereCount);
 
-// The fewest equally spaced spheres (as above) whose deviation is at most `tolerance`.
+// The fewest equally spaced spheres (as above) whose side deviation is at most `tolerance`.
 // Throws std::invalid_argument if the tolerance is not positive or needs more than
 // kMaxChainSpheres spheres.
 ChainFit chainFromProfileTolerance(const RevolutionProfile& profile, double tolerance);
@@ -49,6 +55,8 @@ inline constexpr int kMaxChainSpheres = 100000;
 
 // Deviation of any chain from the profile, as defined for ChainFit::maxDeviation.
 double chainDeviation(const RevolutionProfile& profile, const SphereChain& chain);
+// ChainFit::sideDeviation of any chain.
+double chainSideDeviation(const RevolutionProfile& profile, const SphereChain& chain);
 
 // Solid of revolution of the profile with unit density: volume, centroid x, and the moments
 // of inertia about the centroid (axial Ixx, transverse Iyy = Izz). Exact for the
