@@ -151,10 +151,12 @@ TEST(ChainFromProfileTolerance, MeetsToleranceAndOneFewerFails) {
     SCOPED_TRACE(tolerance);
     const ChainFit fit = chainFromProfileTolerance(profile, tolerance);
     const int n = fit.chain.size();
+    // Rounded ends: the side deviation (what a tolerance is held to) is the whole deviation.
+    EXPECT_LE(fit.sideDeviation, tolerance);
     EXPECT_LE(fit.maxDeviation, tolerance);
     EXPECT_EQ(fit.maxDeviation, chainDeviation(profile, fit.chain));
     ASSERT_GT(n, 1);
-    EXPECT_GT(chainFromProfile(profile, n - 1).maxDeviation, tolerance);
+    EXPECT_GT(chainFromProfile(profile, n - 1).sideDeviation, tolerance);
     const double estimate = length / std::sqrt(8.0 * radius * tolerance);
     EXPECT_GE(n, 0.9 * estimate);
     expectInscribed(profile, fit.chain);

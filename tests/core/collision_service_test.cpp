@@ -1,0 +1,362 @@
+// The collision service (model.md sections 1-3): the resolution loop on Newton's cradle, the
+// sweep bound, the stage counters of the decision hierarchy, switches that never change the
+// contacts, determinism bit for bit, and bodies far from the origin.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <vector>
+
+#include "core/collision_service.h"
+#include "core/host_integrator.h"
+#include "geometry/revolution_profile.h"
+#include "tests/core/test_bodies.h"
+
+namespace scatter {
+namespace {
+
+using testing::Random;
+
+std::shared_ptr<const Shape> sphereShape(double r) { return makeChainShape(makeSingleSphere(r)); }
+
+// Nine spheres of radius 0.1 at spacing 0.1 along x: a rod 1 m long, 0.2 m thick.
+std::shared_ptr<const Shape> rodShape() {
+  std::vector<ChainSphere> s;
+  for (int k = -4; k <= 4; ++k) s.push_back({0.1 * k, 0.1});
+  return makeChainShape(makeSphereChain(s));
+}
+
+BodyState at(const Vec3& position, const Vec3& velocity = Vec3::Zero(), const Quat& q = Quat::Identity()) {
+  BodyState s;
+  s.positionInertial = position;
+  s.velocityInertial = velocity;
+  s.orientation = q;
+  return s;
+}
+
+bool sameBits(const double* a, const double* b, int n) { return std::memcmp(a, b, n * sizeof(double)) == 0; }
+bool sameBits(const BodyState& x, const BodyState& y) {
+  return sameBits(x.positionInertial.data(), y.positionInertial.data(), 3) &&
+         sameBits(x.orientation.coeffs().data(), y.orientation.coeffs().data(), 4) &&
+         sameBits(x.velocityInertial.data(), y.velocityInertial.data(), 3) &&
+         sameBits(x.omegaBody.data(), y.omegaBody.data(), 3);
+}
+bool sameContacts(const std::vector<Contact>& a, const std::vector<Contact>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].bodyA != b[i].bodyA || a[i].bodyB != b[i].bodyB ||
+        a[i].touchingElementPairs != b[i].touchingElementPairs ||
+        !sameBits(a[i].pointInertial.data(), b[i].pointInertial.data(), 3) ||
+        !sameBits(a[i].normalInertial.data(), b[i].normalInertial.data(), 3) ||
+        !sameBits(&a[i].depth, &b[i].depth, 1))
+      return false;
+  }
+  return true;
+}
+
+// Newton's cradle: five equal spheres in a row, touching exactly (radius 0.5 at x = 0, 1, ..
+// 4), CR = 1. Contacts are resolved in order (0,1), (1,2), ...
+struct Cradle {
+  OwningCollisionService service;
+  explicit Cradle(int maxSweeps, const Vec3& firstVelocity, const Vec3& lastVelocity)
+      : service(CollisionSettings{1.0, maxSweeps, {}}) {
+    const auto shape = sphereShape(0.5);
+    const MassProperties m = testing::solidSphereMass(1.0, 0.5);
+    for (int i = 0; i < 5; ++i)
+      service.addBody(shape, m, at(Vec3(i, 0, 0), i == 0 ? firstVelocity : i == 4 ? lastVelocity : Vec3::Zero()));
+  }
+};
+
+TEST(CollisionService, NewtonsCradlePassesMomentumDownTheRow) {
+  const double v = 2.0;
+  Cradle cradle(1000, Vec3(v, 0, 0), Vec3::Zero());
+  const CollisionReport r = cradle.service.collide();
+  ASSERT_EQ(r.contacts.size(), 4u);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(r.contacts[k].bodyA, k);
+    EXPECT_EQ(r.contacts[k].bodyB, k + 1);
+    EXPECT_EQ(r.contacts[k].depth, 0.0);  // touching exactly counts
+  }
+  // The impulse travels down the row in the first sweep; the second finds nothing approaching.
+  ASSERT_EQ(r.impulses.size(), 4u);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(r.impulses[k].sweep, 0);
+  EXPECT_EQ(r.sweeps, 2);
+  EXPECT_FALSE(r.sweepLimitReached);
+  for (int i = 0; i < 4; ++i) EXPECT_LE(cradle.service.state(i).velocityInertial.norm(), 1e-15 * v) << i;
+  EXPECT_LE((cradle.service.state(4).velocityInertial - Vec3(v, 0, 0)).norm(), 1e-15 * v);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(cradle.service.state(i).omegaBody, Vec3::Zero());
+}
+
+// Struck from the other end, each sweep moves the impulse one contact back against the
+// resolution order: four sweeps with one impulse each, then a fifth that finds nothing.
+TEST(CollisionService, CradleAgainstTheOrderNeedsOneSweepPerContact) {
+  const double v = 3.0;
+  Cradle cradle(1000, Vec3::Zero(), Vec3(-v, 0, 0));
+  const CollisionReport r = cradle.service.collide();
+  ASSERT_EQ(r.impulses.size(), 4u);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(r.impulses[k].sweep, k);
+    EXPECT_EQ(r.impulses[k].bodyB, 4 - k);
+  }
+  EXPECT_EQ(r.sweeps, 5);
+  EXPECT_FALSE(r.sweepLimitReached);
+  EXPECT_LE((cradle.service.state(0).velocityInertial - Vec3(-v, 0, 0)).norm(), 1e-15 * v);
+  for (int i = 1; i < 5; ++i) EXPECT_LE(cradle.service.state(i).velocityInertial.norm(), 1e-15 * v);
+}
+
+TEST(CollisionService, SweepBoundReachedIsReported) {
+  const double v = 3.0;
+  Cradle one(1, Vec3::Zero(), Vec3(-v, 0, 0));
+  const CollisionReport r = one.service.collide();
+  EXPECT_EQ(r.sweeps, 1);
+  EXPECT_EQ(r.impulses.size(), 1u);
+  EXPECT_TRUE(r.sweepLimitReached);  // (2,3) still approaches
+  EXPECT_LE((one.service.state(3).velocityInertial - Vec3(-v, 0, 0)).norm(), 1e-15 * v);
+  // A bound the work fits in exactly: reached, but nothing approaches any more.
+  Cradle four(4, Vec3::Zero(), Vec3(-v, 0, 0));
+  const CollisionReport f = four.service.collide();
+  EXPECT_EQ(f.sweeps, 4);
+  EXPECT_EQ(f.impulses.size(), 4u);
+  EXPECT_FALSE(f.sweepLimitReached);
+  // Settings are validated.
+  EXPECT_THROW(CollisionService(CollisionSettings{1.0, 0, {}}), std::invalid_argument);
+  EXPECT_THROW(CollisionService(CollisionSettings{1.5, 10, {}}), std::invalid_argument);
+  EXPECT_THROW(CollisionService(CollisionSettings{-0.1, 10, {}}), std::invalid_argument);
+}
+
+// A scene laid out so that each stage rejects known pairs (rods along x unless said):
+//   0 rod at the origin, 1 rod beside it overlapping by 0.01: a contact;
+//   2 rod 0.5 above 0: bounding spheres overlap, cylinders are apart (with 0 and 1);
+//   3 rod 5 m off in y: same x range (broadphase candidate), bounding spheres apart;
+//   4 rod at x = 10: the broadphase drops it;
+//   5, 6 rods side by side 0.198 apart, shifted half a sphere spacing: cylinders overlap,
+//        no sphere pair touches;
+//   7, 8 centred spheres overlapping at x = 20: the orientation test is skipped for them.
+TEST(CollisionService, StageCountersCountPairsInAndPassed) {
+  CollisionService service;
+  const auto rod = rodShape();
+  const MassProperties m = testing::solidSphereMass(1.0, 0.3);
+  std::vector<BodyState> states = {at(Vec3(0, 0, 0)),     at(Vec3(0, 0.19, 0)),  at(Vec3(0, 0, 0.5)),
+                                   at(Vec3(0, 5, 0)),     at(Vec3(10, 0, 0)),    at(Vec3(2.05, 0.198, 0)),
+                                   at(Vec3(2, 0, 0)),     at(Vec3(20, 0, 0)),    at(Vec3(20.3, 0, 0))};
+  for (int i = 0; i < 7; ++i) service.addBody(rod, m);
+  service.addBody(sphereShape(0.2), m);
+  service.addBody(sphereShape(0.2), m);
+  HierarchyCounters c;
+  const std::vector<Contact> contacts = service.findContacts(states, &c);
+  EXPECT_EQ(c.broadphase.pairsIn, 36u);
+  EXPECT_EQ(c.broadphase.pairsPassed, 8u);  // pairs of {0,1,2,3}, (5,6), (7,8)
+  EXPECT_EQ(c.relativeDistance.pairsIn, 8u);
+  EXPECT_EQ(c.relativeDistance.pairsPassed, 5u);  // (0,1), (0,2), (1,2), (5,6), (7,8)
+  EXPECT_EQ(c.orientation.pairsIn, 4u);           // not (7,8)
+  EXPECT_EQ(c.orientation.pairsPassed, 2u);       // (0,1), (5,6)
+  EXPECT_EQ(c.element.pairsIn, 3u);
+  EXPECT_EQ(c.element.pairsPassed, 2u);
+  ASSERT_EQ(contacts.size(), 2u);
+  EXPECT_EQ(contacts[0].bodyA, 0);
+  EXPECT_EQ(contacts[0].bodyB, 1);
+  EXPECT_EQ(contacts[0].touchingElementPairs, 9);
+  EXPECT_LE((contacts[0].normalInertial - Vec3(0, -1, 0)).norm(), 1e-15);  // B (1) towards A (0)
+  EXPECT_EQ(contacts[1].bodyA, 7);
+  EXPECT_EQ(contacts[1].bodyB, 8);
+
+  // Totals add up over collide() calls (nothing moves, so no impulses).
+  service.collide(states);
+  service.collide(states);
+  const HierarchyCounters& t = service.totalCounters();
+  EXPECT_EQ(t.broadphase.pairsIn, 72u);
+  EXPECT_EQ(t.relativeDistance.pairsPassed, 10u);
+  EXPECT_EQ(t.orientation.pairsIn, 8u);
+  EXPECT_EQ(t.element.pairsPassed, 4u);
+
+  // A switched-off stage counts nothing and passes everything on.
+  service.setSwitches({false, false, false});
+  HierarchyCounters off;
+  const std::vector<Contact> all = service.findContacts(states, &off);
+  EXPECT_EQ(off.broadphase.pairsPassed, 36u);
+  EXPECT_EQ(off.relativeDistance.pairsIn, 0u);
+  EXPECT_EQ(off.orientation.pairsIn, 0u);
+  EXPECT_EQ(off.element.pairsIn, 36u);
+  EXPECT_TRUE(sameContacts(all, contacts));
+}
+
+RevolutionProfile ogiveProfile() {
+  RevolutionProfile p;
+  const double noseLength = 0.3, radius = 0.1;
+  const double rho = (radius * radius + noseLength * noseLength) / (2.0 * radius);
+  for (int i = 0; i <= 8; ++i) {
+    const double x = noseLength * i / 8.0, dx = noseLength - x;
+    p.points.push_back({x - 0.5, std::sqrt(rho * rho - dx * dx) + radius - rho});
+  }
+  p.points.push_back({0.3, radius});
+  p.points.push_back({0.5, 0.075});
+  return p;
+}
+
+// A random cluster of mixed chains (ogive chains, rods, centred and off-centre spheres),
+// arbitrarily oriented, spinning, many touching.
+struct Scene {
+  std::vector<std::shared_ptr<const Shape>> shapes;
+  std::vector<MassProperties> masses;
+  std::vector<BodyState> states;
+};
+Scene randomScene(std::uint64_t seed, int n, double box) {
+  Random rng(seed);
+  const std::vector<std::shared_ptr<const Shape>> kinds = {
+      makeChainShape(chainFromProfile(ogiveProfile(), 12).chain), rodShape(), sphereShape(0.15),
+      makeChainShape(makeSphereChain({{0.1, 0.12}}))};
+  Scene s;
+  for (int i = 0; i < n; ++i) {
+    s.shapes.push_back(kinds[rng.integer(0, static_cast<int>(kinds.size()) - 1)]);
+    s.masses.push_back(testing::randomMass(rng));
+    BodyState b = testing::randomState(rng, box);
+    s.states.push_back(b);
+  }
+  return s;
+}
+CollisionService serviceFor(const Scene& s, CollisionSettings settings) {
+  CollisionService service(settings);
+  for (std::size_t i = 0; i < s.shapes.size(); ++i) service.addBody(s.shapes[i], s.masses[i]);
+  return service;
+}
+
+// The prefilters are conservative: every combination of switches finds the same contacts, bit
+// for bit (model.md section 1).
+TEST(CollisionService, SwitchingOffPrefiltersGivesIdenticalContacts) {
+  for (std::uint64_t seed : {11u, 12u, 13u}) {
+    const Scene scene = randomScene(seed, 120, 1.5);
+    CollisionService service = serviceFor(scene, {});
+    const std::vector<Contact> reference = service.findContacts(scene.states);
+    ASSERT_GT(reference.size(), 20u) << "the scene should be crowded";
+    for (int mask = 0; mask < 8; ++mask) {
+      service.setSwitches({(mask & 1) != 0, (mask & 2) != 0, (mask & 4) != 0});
+      HierarchyCounters c;
+      const std::vector<Contact> contacts = service.findContacts(scene.states, &c);
+      EXPECT_TRUE(sameContacts(contacts, reference)) << "switch mask " << mask << " seed " << seed;
+      EXPECT_EQ(c.element.pairsPassed, reference.size());
+      if (!(mask & 2)) EXPECT_EQ(c.relativeDistance.pairsIn, 0u);
+      if (!(mask & 4)) EXPECT_EQ(c.orientation.pairsIn, 0u);
+    }
+  }
+}
+
+// Same input, same output, bit for bit: contacts, impulses, every state.
+TEST(CollisionService, DeterministicBitForBit) {
+  const Scene scene = randomScene(99, 150, 1.5);
+  std::vector<BodyState> first = scene.states, second = scene.states;
+  CollisionService a = serviceFor(scene, {0.7, 1000, {}});
+  CollisionService b = serviceFor(scene, {0.7, 1000, {}});
+  const CollisionReport ra = a.collide(first);
+  const CollisionReport rb = b.collide(second);
+  ASSERT_GT(ra.impulses.size(), 10u);
+  EXPECT_TRUE(sameContacts(ra.contacts, rb.contacts));
+  ASSERT_EQ(ra.impulses.size(), rb.impulses.size());
+  for (std::size_t i = 0; i < ra.impulses.size(); ++i) {
+    EXPECT_EQ(ra.impulses[i].contactIndex, rb.impulses[i].contactIndex);
+    EXPECT_TRUE(sameBits(&ra.impulses[i].impulse, &rb.impulses[i].impulse, 1));
+    EXPECT_EQ(ra.impulses[i].sweep, rb.impulses[i].sweep);
+  }
+  EXPECT_EQ(ra.sweeps, rb.sweeps);
+  for (std::size_t i = 0; i < first.size(); ++i) EXPECT_TRUE(sameBits(first[i], second[i])) << i;
+  // And the same service again from the same states.
+  std::vector<BodyState> third = scene.states;
+  a.collide(third);
+  for (std::size_t i = 0; i < first.size(); ++i) EXPECT_TRUE(sameBits(first[i], third[i])) << i;
+}
+
+// The resolution loop conserves momentum (linear, angular about the origin) over a crowded
+// cluster with many impulses, and energy for CR = 1.
+TEST(CollisionService, ClusterResolutionConservesMomentumAndEnergy) {
+  const Scene scene = randomScene(5, 150, 1.5);
+  std::vector<BodyState> states = scene.states;
+  CollisionService service = serviceFor(scene, {1.0, 100000, {}});
+  const CollisionReport r = service.collide(states);
+  ASSERT_GT(r.impulses.size(), 10u);
+  EXPECT_FALSE(r.sweepLimitReached);
+  Vec3 p0 = Vec3::Zero(), p1 = Vec3::Zero(), l0 = Vec3::Zero(), l1 = Vec3::Zero();
+  double e0 = 0, e1 = 0, pScale = 0, lScale = 0;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    const MassProperties& m = scene.masses[i];
+    p0 += m.mass * scene.states[i].velocityInertial;
+    p1 += m.mass * states[i].velocityInertial;
+    pScale += m.mass * (scene.states[i].velocityInertial.norm() + states[i].velocityInertial.norm());
+    l0 += angularMomentumAboutOrigin(scene.states[i], m);
+    l1 += angularMomentumAboutOrigin(states[i], m);
+    lScale += angularMomentumAboutOrigin(scene.states[i], m).norm() + angularMomentumAboutOrigin(states[i], m).norm();
+    e0 += kineticEnergy(scene.states[i], m);
+    e1 += kineticEnergy(states[i], m);
+  }
+  EXPECT_LE((p1 - p0).norm(), 1e-13 * pScale);
+  EXPECT_LE((l1 - l0).norm(), 1e-13 * lScale);
+  EXPECT_NEAR(e1, e0, 1e-13 * e0);
+  // Nothing approaches any more: a second call applies nothing.
+  const CollisionReport again = service.collide(states);
+  EXPECT_TRUE(again.impulses.empty());
+}
+
+// Bodies 1e7 m from the origin: the same contact (relative to the offset) and the same
+// velocities after it as at the origin, to the precision positions have there (ulp(1e7) is
+// 2^-29 m, about 2e-9 m). The relative placement is a multiple of that ulp, so both scenes are
+// exactly the same configuration. The element test works on inertial sphere centres, each
+// rounded to that ulp, so a pair normal R/|R| carries about ulp/|R| of error: the bound below
+// scales with the shortest touching |R|.
+TEST(CollisionService, FarFromOriginSameAsAtOrigin) {
+  const Vec3 offset(1e7, -1e7, 1e7);
+  const double ulp = std::ldexp(1.0, -29);
+  ASSERT_EQ(std::nextafter(1e7, 2e7) - 1e7, ulp);
+  Random rng(31);
+  const auto rod = rodShape();
+  const auto ogive = makeChainShape(chainFromProfile(ogiveProfile(), 12).chain);
+  int impulses = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    const MassProperties ma = testing::randomMass(rng), mb = testing::randomMass(rng);
+    const Quat qa = rng.rotation(), qb = rng.rotation();
+    // B's c.g. near A's, on the ulp grid at 1e7.
+    const Vec3 d = (rng.unitVector() * rng.uniform(0.02, 0.15) / ulp).array().round() * ulp;
+    BodyState a0 = at(Vec3::Zero(), rng.inBall(5.0), qa);
+    BodyState b0 = at(d, -a0.velocityInertial + rng.inBall(1.0), qb);  // mostly approaching
+    a0.omegaBody = rng.inBall(3.0);
+    BodyState a1 = a0, b1 = b0;
+    a1.positionInertial += offset;
+    b1.positionInertial += offset;
+    ASSERT_EQ(b1.positionInertial - a1.positionInertial, d);  // the same configuration
+    std::vector<BodyState> near = {a0, b0}, far = {a1, b1};
+    CollisionService s0({0.5, 1000, {}}), s1({0.5, 1000, {}});
+    for (CollisionService* s : {&s0, &s1}) {
+      s->addBody(rod, ma);
+      s->addBody(ogive, mb);
+    }
+    // The shortest line of centres among the touching sphere pairs.
+    double shortest = 1e300;
+    const SphereChain& ca = rod->chain;
+    const SphereChain& cb = ogive->chain;
+    const Vec3 axisA = qa * Vec3::UnitX(), axisB = qb * Vec3::UnitX();
+    for (int k = 0; k < ca.size(); ++k)
+      for (int l = 0; l < cb.size(); ++l) {
+        const double r = (ca.x[k] * axisA - d - cb.x[l] * axisB).norm();
+        if (r <= ca.radius[k] + cb.radius[l]) shortest = std::min(shortest, r);
+      }
+    const CollisionReport r0 = s0.collide(near), r1 = s1.collide(far);
+    ASSERT_EQ(r0.contacts.size(), 1u) << trial;
+    ASSERT_EQ(r1.contacts.size(), 1u) << trial;
+    const Contact& c0 = r0.contacts[0];
+    const Contact& c1 = r1.contacts[0];
+    const double normalTolerance = 16 * ulp / shortest;
+    EXPECT_EQ(c0.touchingElementPairs, c1.touchingElementPairs) << trial;
+    EXPECT_LE((c1.pointInertial - offset - c0.pointInertial).norm(), 8 * ulp) << trial;
+    EXPECT_LE((c1.normalInertial - c0.normalInertial).norm(), normalTolerance) << trial;
+    EXPECT_NEAR(c1.depth, c0.depth, 8 * ulp) << trial;
+    ASSERT_EQ(r0.impulses.size(), r1.impulses.size());
+    impulses += static_cast<int>(r0.impulses.size());
+    for (int i = 0; i < 2; ++i) {
+      const double scale = a0.velocityInertial.norm() + b0.velocityInertial.norm() + 3.0;
+      EXPECT_LE((far[i].velocityInertial - near[i].velocityInertial).norm(), 10 * normalTolerance * scale) << trial;
+      EXPECT_LE((far[i].omegaBody - near[i].omegaBody).norm(), 100 * normalTolerance * scale) << trial;
+    }
+  }
+  EXPECT_GT(impulses, 15);  // most trials approach and get an impulse
+}
+
+}  // namespace
+}  // namespace scatter
