@@ -132,8 +132,25 @@ TEST(PrefilterProperty, PrefiltersNeverRejectTouchingChainsAndPrunedEqualsAllPai
       default: break;
     }
     const double reach = a.sphere.radius + b.sphere.radius;
-    const int mode = rng.integer(0, 9);
-    if (mode < 5) {  // bounding spheres around each other: a good fraction overlap
+    const int mode = rng.integer(0, 10);
+    if (mode == 10) {  // end to end on a common axis, the end spheres exactly touching: the
+                       // bounding spheres and cylinders then touch exactly too (rounding decides)
+      const bool anti = rng.integer(0, 1) == 1;
+      pb.rotation = anti ? Mat3(pa.rotation * Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitY()).toRotationMatrix())
+                         : pa.rotation;
+      auto end = [](const SphereChain& c, bool front) {
+        int best = 0;
+        for (int k = 1; k < c.size(); ++k)
+          if (front ? c.x[k] + c.radius[k] > c.x[best] + c.radius[best]
+                    : c.x[k] - c.radius[k] < c.x[best] - c.radius[best])
+            best = k;
+        return best;
+      };
+      const int k = end(a.chain, true), l = end(b.chain, anti);
+      const Vec3 axisA = pa.rotation.col(0);
+      const Vec3 centerL = pa.origin + a.chain.x[k] * axisA + (a.chain.radius[k] + b.chain.radius[l]) * axisA;
+      pb.origin = centerL - b.chain.x[l] * pb.rotation.col(0);
+    } else if (mode < 5) {  // bounding spheres around each other: a good fraction overlap
       const Vec3 centerB = pa.origin + pa.rotation * a.sphere.centerBody + rng.inBall(1.1 * reach);
       pb.origin = centerB - pb.rotation * b.sphere.centerBody;
     } else if (mode < 8) {  // sphere k of A exactly touches sphere l of B: grazing by rounding
