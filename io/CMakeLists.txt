@@ -1,2 +1,9 @@
-add_library(scatter_io INTERFACE)
-target_link_libraries(scatter_io INTERFACE scatter_core)
+add_library(scatter_io
+  json_output.cpp
+  number_format.cpp
+  output_writers.cpp
+  scene.cpp
+  trajectory_svg.cpp
+)
+target_link_libraries(scatter_io PUBLIC scatter_core nlohmann_json::nlohmann_json)
+target_compile_options(scatter_io PRIVATE ${SCATTER_WARNINGS})

@@ -1,0 +1,144 @@
+#include "apps/scatter/commands.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <vector>
+
+#include "apps/scatter/progress_bar.h"
+#include "core/collision_service.h"
+#include "core/simulation.h"
+#include "io/json_output.h"
+#include "io/number_format.h"
+#include "io/output_writers.h"
+#include "io/scene.h"
+#include "io/trajectory_svg.h"
+
+namespace scatter::app {
+namespace {
+
+// Hands every callback of a run to several observers, in order.
+class ObserverFanOut final : public SimulationObserver {
+ public:
+  void add(SimulationObserver* o) {
+    if (o) observers_.push_back(o);
+  }
+  void onOutput(double t, std::span<const BodyState> s) override {
+    for (auto* o : observers_) o->onOutput(t, s);
+  }
+  void onCollisions(double t, const CollisionReport& r) override {
+    for (auto* o : observers_) o->onCollisions(t, r);
+  }
+  void onProgress(std::int64_t step, std::int64_t steps) override {
+    for (auto* o : observers_) o->onProgress(step, steps);
+  }
+
+ private:
+  std::vector<SimulationObserver*> observers_;
+};
+
+std::string quoted(const std::string& s) { return "\"" + s + "\""; }
+
+CollisionSettings collisionSettings(const io::Scene& scene, int maxSweeps) {
+  CollisionSettings settings;
+  settings.restitution = scene.restitution;
+  settings.maxSweeps = maxSweeps;
+  return settings;
+}
+
+}  // namespace
+
+void reportError(const std::string& message) {
+  std::string line;
+  for (char c : message) {
+    if (c == '\n') {
+      line += "; ";
+    } else if (c != '\r') {
+      line += c;
+    }
+  }
+  std::fprintf(stderr, "scatter: %s\n", line.c_str());
+}
+
+int simulate(const SimulateOptions& options) {
+  const io::Scene scene = io::readScene(options.scene);
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!options.picture.empty() && fs::is_directory(options.picture, ec)) {
+    reportError(options.picture + ": --picture is a directory, not a file name");
+    return kExitBadInput;
+  }
+
+  CollisionService service(collisionSettings(scene, options.maxSweeps));
+  io::registerBodies(scene, service);
+
+  std::unique_ptr<io::RunOutputs> outputs;
+  try {
+    outputs = std::make_unique<io::RunOutputs>(scene, options.out);
+  } catch (const io::OutputError& e) {
+    reportError(std::string("--out ") + e.what());
+    return kExitBadInput;
+  }
+  std::unique_ptr<io::TrajectoryPicture> picture;
+  if (!options.picture.empty())
+    picture = std::make_unique<io::TrajectoryPicture>(scene, scene.duration);
+  const bool showProgress = ProgressBar::wanted(options.quiet);
+  ProgressBar progress(showProgress);
+  ObserverFanOut observers;
+  observers.add(outputs.get());
+  observers.add(picture.get());
+  observers.add(&progress);
+
+  SimulationSettings settings;
+  settings.duration = scene.duration;
+  settings.timeStep = scene.timeStep;
+  settings.outputInterval = scene.outputInterval;
+  settings.gravity = scene.gravity;
+  SimulationResult result;
+  try {
+    result = runSimulation(service, io::initialStates(scene), settings, observers);
+  } catch (const SimulationError& e) {
+    progress.finish();
+    const std::string body = e.body >= 0 && e.body < static_cast<int>(scene.bodies.size())
+                                 ? "body " + quoted(scene.bodies[e.body].name)
+                                 : "body " + std::to_string(e.body);
+    reportError(options.scene + ": run failed at t = " + io::formatDouble(e.time) + " s: " + body +
+                ": " + e.what() + " (no outputs written)");
+    return kExitRunFailed;
+  }
+  progress.finish();
+  outputs->commit(result);
+  if (picture) io::writeFileAtomically(options.picture, picture->svg());
+  if (showProgress)
+    std::fprintf(stderr, "scatter: wrote %s (%lld steps, %lld impulses)\n", options.out.c_str(),
+                 static_cast<long long>(result.steps), static_cast<long long>(result.impulses));
+  return kExitOk;
+}
+
+int collide(const CollideOptions& options) {
+  const io::Scene scene = io::readScene(options.scene);
+  OwningCollisionService service(collisionSettings(scene, options.maxSweeps));
+  for (const io::SceneBody& b : scene.bodies) service.addBody(b.shape, b.mass, b.initial);
+  const std::vector<BodyState> before = service.states();
+  const CollisionReport report = service.collide();
+  for (std::size_t i = 0; i < service.states().size(); ++i) {
+    const BodyState& s = service.states()[i];
+    if (!s.velocityInertial.allFinite() || !s.omegaBody.allFinite()) {
+      reportError(options.scene + ": collide: body " + quoted(scene.bodies[i].name) +
+                  ": velocity became non-finite");
+      return kExitRunFailed;
+    }
+  }
+  const io::OrderedJson answer =
+      io::collideJson(scene, service.service(), before, service.states(), report);
+  std::cout << io::prettyJson(answer);
+  std::cout.flush();
+  if (!std::cout) {
+    reportError("collide: cannot write to standard output");
+    return kExitRunFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace scatter::app

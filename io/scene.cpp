@@ -1,0 +1,607 @@
+#include "io/scene.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <utility>
+
+#include "geometry/revolution_profile.h"
+#include "geometry/sphere_chain.h"
+#include "io/number_format.h"
+
+namespace scatter::io {
+namespace {
+
+using Json = nlohmann::json;
+
+// |q| may differ from 1 by this much and still be a unit quaternion written with round-off
+// (nine printed digits); it is then normalised. Beyond it the input is a mistake.
+constexpr double kUnitQuaternionTolerance = 1e-9;
+
+// A run of more steps than this is a typo (duration and time_step swapped, a unit slip), not a
+// simulation anyone waits for; it would also overflow the step counter's double arithmetic.
+constexpr double kMaxSteps = 1e10;
+
+// Scene files are small; a bigger file is most likely the wrong file (or a device that never
+// ends), and reading it whole would be the hang the contract forbids.
+constexpr std::size_t kMaxSceneBytes = std::size_t{64} << 20;
+
+// Messages stay one short line even when they quote input.
+std::string clip(std::string s, std::size_t limit = 60) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+  if (s.size() > limit) s = s.substr(0, limit) + "...";
+  return s;
+}
+
+std::string describe(const Json& v) {
+  switch (v.type()) {
+    case Json::value_t::null:
+      return "null";
+    case Json::value_t::boolean:
+      return v.get<bool>() ? "true" : "false";
+    case Json::value_t::string:
+      return "the string " + clip(v.dump());
+    case Json::value_t::array:
+      return "an array";
+    case Json::value_t::object:
+      return "an object";
+    default:
+      if (v.is_number()) return clip(v.dump());
+      return v.type_name();
+  }
+}
+
+std::string field(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+std::string element(const std::string& path, std::size_t index) {
+  return path + "[" + std::to_string(index) + "]";
+}
+
+// Validating reader: every accessor names the key it reads, and failures carry the body name
+// once it is known.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& problem) const {
+    throw InputError(file_, key, body_, problem);
+  }
+  void setBody(std::string name) { body_ = std::move(name); }
+
+  const Json* find(const Json& object, const char* key) const {
+    const auto it = object.find(key);
+    return it == object.end() ? nullptr : &*it;
+  }
+  const Json& require(const Json& object, const std::string& path, const char* key) const {
+    const Json* v = find(object, key);
+    if (!v) fail(field(path, key), "missing");
+    return *v;
+  }
+
+  double number(const Json& v, const std::string& key) const {
+    if (!v.is_number()) fail(key, "must be a number, got " + describe(v));
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) fail(key, "must be finite, got " + formatDouble(d));
+    return d;
+  }
+  double positive(const Json& v, const std::string& key) const {
+    const double d = number(v, key);
+    if (!(d > 0.0)) fail(key, "must be positive, got " + formatDouble(d));
+    return d;
+  }
+  std::string string(const Json& v, const std::string& key) const {
+    if (!v.is_string()) fail(key, "must be a string, got " + describe(v));
+    return v.get<std::string>();
+  }
+  const Json& array(const Json& v, const std::string& key, const char* what) const {
+    if (!v.is_array()) fail(key, std::string("must be ") + what + ", got " + describe(v));
+    return v;
+  }
+  const Json& object(const Json& v, const std::string& key) const {
+    if (!v.is_object()) fail(key, "must be an object, got " + describe(v));
+    return v;
+  }
+  template <int N>
+  Eigen::Matrix<double, N, 1> vector(const Json& v, const std::string& key,
+                                     const char* what) const {
+    if (!v.is_array() || v.size() != N)
+      fail(key, std::string("must be ") + what + " (an array of " + std::to_string(N) +
+                    " numbers), got " +
+                    (v.is_array() ? "an array of " + std::to_string(v.size()) : describe(v)));
+    Eigen::Matrix<double, N, 1> out;
+    for (int k = 0; k < N; ++k) out(k) = number(v[k], element(key, k));
+    return out;
+  }
+  Vec3 optionalVec3(const Json& object, const std::string& path, const char* key) const {
+    const Json* v = find(object, key);
+    return v ? Vec3(vector<3>(*v, field(path, key), "[x, y, z]")) : Vec3::Zero();
+  }
+
+ private:
+  std::string file_;
+  std::string body_;
+};
+
+// --- Parse errors: where they happened -----------------------------------------------------
+
+// Replays a failed parse through nlohmann's SAX interface to learn the JSON path and position
+// of the failure: the DOM parser reports no path, and no position at all for a number that
+// overflows to infinity (1e999), which nlohmann rejects with out_of_range.406.
+class FailureLocator : public nlohmann::json_sax<Json> {
+ public:
+  bool failed = false;
+  std::size_t tokenStart = 0;  // byte offset of the offending token
+  std::string path, message;
+
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override {
+    stack_.push_back({false, 0, {}});
+    return true;
+  }
+  bool key(string_t& k) override {
+    stack_.back().key = k;
+    return true;
+  }
+  bool end_object() override {
+    stack_.pop_back();
+    return value();
+  }
+  bool start_array(std::size_t) override {
+    stack_.push_back({true, 0, {}});
+    return true;
+  }
+  bool end_array() override {
+    stack_.pop_back();
+    return value();
+  }
+  bool parse_error(std::size_t position, const std::string& lastToken,
+                   const nlohmann::detail::exception& ex) override {
+    failed = true;
+    // nlohmann writes control characters of the token as "<U+000A>" (8 characters for 1).
+    std::size_t raw = lastToken.size();
+    for (std::size_t at = lastToken.find("<U+"); at != std::string::npos;
+         at = lastToken.find("<U+", at + 1))
+      raw = raw >= 7 ? raw - 7 : 0;
+    tokenStart = position > raw ? position - raw : 0;
+    path = currentPath();
+    message = ex.what();
+    // Drop nlohmann's "[json.exception.parse_error.101] " and "parse error at line 4, column
+    // 0: " (where it stopped reading; the reader reports where the offending token began).
+    if (const auto close = message.find("] ");
+        message.rfind("[json.exception", 0) == 0 && close != std::string::npos)
+      message = message.substr(close + 2);
+    if (message.rfind("parse error", 0) == 0)
+      if (const auto colon = message.find(": "); colon != std::string::npos)
+        message = message.substr(colon + 2);
+    return false;
+  }
+
+ private:
+  struct Frame {
+    bool isArray;
+    std::size_t index;  // completed elements so far: the index of the one being read
+    std::string key;
+  };
+  std::vector<Frame> stack_;
+
+  bool value() {
+    if (!stack_.empty() && stack_.back().isArray) ++stack_.back().index;
+    return true;
+  }
+  std::string currentPath() const {
+    std::string p;
+    for (const Frame& f : stack_) p = f.isArray ? element(p, f.index) : field(p, f.key);
+    return p;
+  }
+};
+
+// 1-based line and column of byte `offset` in `text`.
+std::pair<std::size_t, std::size_t> lineColumn(const std::string& text, std::size_t offset) {
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return {line, column};
+}
+
+[[noreturn]] void throwParseFailure(const std::string& text, const std::string& file,
+                                    const std::string& domMessage) {
+  FailureLocator locator;
+  Json::sax_parse(text, &locator, nlohmann::detail::input_format_t::json, false);
+  std::string problem = "JSON does not parse";
+  if (!locator.failed) {
+    problem += ": " + clip(domMessage, 160);
+  } else {
+    const auto [line, column] = lineColumn(text, locator.tokenStart);
+    problem += " at line " + std::to_string(line) + ", column " + std::to_string(column) + ": ";
+    problem += locator.message.find("number overflow") != std::string::npos
+                   ? "number out of range (it would be infinite): " + clip(locator.message, 80)
+                   : clip(locator.message, 160);
+  }
+  throw InputError(file, locator.path, "", problem);
+}
+
+// --- Geometry and mass ---------------------------------------------------------------------
+
+struct GeometryInput {
+  std::string type;
+  SphereChain chain;        // x as given in the file
+  double sphereRadius = 0;  // type "sphere"
+  RevolutionProfile profile;
+  std::optional<double> deviation, sideDeviation;
+};
+
+SphereChain shiftedChain(const SphereChain& chain, double shift) {
+  std::vector<ChainSphere> spheres;
+  spheres.reserve(chain.x.size());
+  for (int k = 0; k < chain.size(); ++k) spheres.push_back({chain.x[k] + shift, chain.radius[k]});
+  return makeSphereChain(std::move(spheres));
+}
+
+std::vector<std::pair<double, double>> pairList(const Reader& in, const Json& v,
+                                                const std::string& key, const char* what) {
+  in.array(v, key, "an array of [x, r] pairs");
+  if (v.empty()) in.fail(key, std::string("is empty (") + what + ")");
+  std::vector<std::pair<double, double>> out;
+  out.reserve(v.size());
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    const Eigen::Vector2d p = in.vector<2>(v[k], element(key, k), "[x, r]");
+    out.emplace_back(p(0), p(1));
+  }
+  return out;
+}
+
+// Revolution chains: building one costs about N^2 (the deviation check samples the surface
+// at a fraction of the smallest sphere, and each sample looks at the spheres within reach):
+// 1024 spheres take about half a second, 4096 several seconds. io bounds N so that reading a
+// scene never hangs; finer chains than these are a different tool's job.
+constexpr int kMaxExplicitSpheres = 4096;
+constexpr int kMaxToleranceSpheres = 1024;
+
+// chainFromProfileTolerance (the fewest equally spaced spheres whose side deviation is at most
+// `tolerance`), with a bound on its cost. Geometry's own search stops where the deviation
+// stalls (a rim or step of the profile), but a tolerance that is merely tiny would have it
+// double on towards kMaxChainSpheres, which takes hours. So first the same doubling, stopped
+// at kMaxToleranceSpheres; only a count that is reachable goes to geometry, whose doubling
+// then ends at the same count (or at the same stall, which it reports).
+ChainFit fitToTolerance(const Reader& in, const RevolutionProfile& profile, double tolerance,
+                        const std::string& key) {
+  int n = 1;
+  double deviation = chainFromProfile(profile, n).sideDeviation;
+  int stalled = 0;  // as geometry counts it
+  while (deviation > tolerance && stalled < 3) {
+    if (n >= kMaxToleranceSpheres)
+      in.fail(key, "tolerance " + formatDouble(tolerance) + " m needs more than " +
+                       std::to_string(kMaxToleranceSpheres) + " spheres (deviation " +
+                       formatDouble(deviation) +
+                       " m at that count); give spheres instead, or a larger tolerance");
+    n *= 2;
+    const double next = chainFromProfile(profile, n).sideDeviation;
+    stalled = (n >= 16 && next > 0.9 * deviation) ? stalled + 1 : 0;
+    deviation = next;
+  }
+  try {
+    return chainFromProfileTolerance(profile, tolerance);
+  } catch (const std::invalid_argument& e) {
+    in.fail(key, e.what());
+  }
+}
+
+GeometryInput readGeometry(const Reader& in, const Json& body, const std::string& path) {
+  const std::string gpath = field(path, "geometry");
+  const Json& g = in.object(in.require(body, path, "geometry"), gpath);
+  GeometryInput geo;
+  const std::string typeKey = field(gpath, "type");
+  geo.type = in.string(in.require(g, gpath, "type"), typeKey);
+
+  if (geo.type == "sphere") {
+    geo.sphereRadius = in.positive(in.require(g, gpath, "radius"), field(gpath, "radius"));
+    geo.chain = makeSingleSphere(geo.sphereRadius);
+  } else if (geo.type == "sphere_chain") {
+    const std::string key = field(gpath, "spheres");
+    const auto spheres =
+        pairList(in, in.require(g, gpath, "spheres"), key, "a chain needs a sphere");
+    std::vector<ChainSphere> chain;
+    for (std::size_t k = 0; k < spheres.size(); ++k) {
+      if (!(spheres[k].second > 0.0))
+        in.fail(element(element(key, k), 1),
+                "sphere radius must be positive, got " + formatDouble(spheres[k].second));
+      chain.push_back({spheres[k].first, spheres[k].second});
+    }
+    geo.chain = makeSphereChain(std::move(chain));
+  } else if (geo.type == "revolution") {
+    const std::string key = field(gpath, "profile");
+    const auto points =
+        pairList(in, in.require(g, gpath, "profile"), key, "a profile needs points");
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      if (points[k].second < 0.0)
+        in.fail(element(element(key, k), 1),
+                "profile radius must not be negative, got " + formatDouble(points[k].second));
+      if (k > 0 && points[k].first < points[k - 1].first)
+        in.fail(element(element(key, k), 0), "profile x must not decrease (got " +
+                                                 formatDouble(points[k].first) + " after " +
+                                                 formatDouble(points[k - 1].first) + ")");
+      geo.profile.points.push_back({points[k].first, points[k].second});
+    }
+    try {
+      validateProfile(geo.profile);
+    } catch (const std::invalid_argument& e) {
+      in.fail(key, e.what());
+    }
+    const Json* count = in.find(g, "spheres");
+    const Json* tolerance = in.find(g, "tolerance");
+    if (count && tolerance)
+      in.fail(field(gpath, "spheres"), "give either spheres or tolerance, not both");
+    if (!count && !tolerance)
+      in.fail(field(gpath, "spheres"), "missing: give spheres (a count) or tolerance (m)");
+    ChainFit fit;
+    if (count) {
+      const std::string ckey = field(gpath, "spheres");
+      if (!count->is_number_integer())
+        in.fail(ckey, "must be an integer sphere count, got " + describe(*count));
+      const auto n = count->get<std::int64_t>();
+      if (n < 1 || n > kMaxExplicitSpheres)
+        in.fail(ckey, "must be between 1 and " + std::to_string(kMaxExplicitSpheres) + ", got " +
+                          std::to_string(n));
+      try {
+        fit = chainFromProfile(geo.profile, static_cast<int>(n));
+      } catch (const std::invalid_argument& e) {
+        in.fail(ckey, e.what());
+      }
+    } else {
+      const std::string tkey = field(gpath, "tolerance");
+      fit = fitToTolerance(in, geo.profile, in.positive(*tolerance, tkey), tkey);
+    }
+    geo.chain = std::move(fit.chain);
+    geo.deviation = fit.maxDeviation;
+    geo.sideDeviation = fit.sideDeviation;
+  } else if (geo.type == "mesh") {
+    in.fail(typeKey, "mesh geometry is not supported yet (issue 3)");
+  } else {
+    in.fail(typeKey, "unknown geometry type " + clip(Json(geo.type).dump()) +
+                         " (expected sphere, sphere_chain, revolution or mesh)");
+  }
+  return geo;
+}
+
+Mat3 readInertia(const Reader& in, const Json& v, const std::string& key) {
+  const char* form = "[Ixx, Iyy, Izz] or a 3x3 array";
+  if (!v.is_array() || v.size() != 3)
+    in.fail(key, std::string("must be ") + form + ", got " + describe(v));
+  Mat3 inertia = Mat3::Zero();
+  if (v[0].is_array()) {
+    for (std::size_t row = 0; row < 3; ++row)
+      inertia.row(row) =
+          in.vector<3>(v[row], element(key, row), "a row of the 3x3 inertia").transpose();
+  } else {
+    inertia.diagonal() = in.vector<3>(v, key, form);
+  }
+  if (auto problem = inertiaProblem(inertia)) in.fail(key, *problem);
+  return inertia;
+}
+
+struct MassInput {
+  MassProperties mass;
+  double shift = 0.0;
+};
+
+MassInput readMass(const Reader& in, const Json& body, const std::string& path,
+                   const GeometryInput& geo) {
+  const Json* mass = in.find(body, "mass");
+  const Json* inertia = in.find(body, "inertia");
+  const Json* density = in.find(body, "density");
+  MassInput out;
+  if (density) {
+    if (mass || inertia)
+      in.fail(field(path, "density"), "give either density or mass and inertia, not both");
+    const double rho = in.positive(*density, field(path, "density"));
+    double m = 0.0;
+    Mat3 I = Mat3::Zero();
+    if (geo.type == "sphere") {
+      const double r = geo.sphereRadius;
+      m = rho * (4.0 / 3.0) * 3.14159265358979323846 * r * r * r;
+      I.diagonal().setConstant(0.4 * m * r * r);
+    } else {
+      const RevolutionMassProperties p = geo.type == "revolution"
+                                             ? revolutionMassProperties(geo.profile)
+                                             : chainMassProperties(geo.chain);
+      m = rho * p.volume;
+      I.diagonal() << rho * p.axialInertia, rho * p.transverseInertia, rho * p.transverseInertia;
+      out.shift = -p.centroidX;
+    }
+    try {
+      out.mass = makeMassProperties(m, I);
+    } catch (const std::invalid_argument& e) {
+      in.fail(field(path, "density"), std::string("gives no valid mass properties: ") + e.what());
+    }
+    return out;
+  }
+  if (!mass && !inertia) in.fail(field(path, "mass"), "missing: give mass and inertia, or density");
+  if (!mass) in.fail(field(path, "mass"), "missing (inertia is given, so mass is needed too)");
+  const double m = in.positive(*mass, field(path, "mass"));
+  if (!inertia)
+    in.fail(field(path, "inertia"), "missing (mass is given, so inertia is needed too)");
+  const Mat3 I = readInertia(in, *inertia, field(path, "inertia"));
+  try {
+    out.mass = makeMassProperties(m, I);
+  } catch (const std::invalid_argument& e) {
+    in.fail(field(path, "inertia"), e.what());
+  }
+  return out;
+}
+
+// Body names are CSV fields of trajectory.csv and collisions.csv, written unquoted.
+std::optional<std::string> nameProblem(const std::string& name) {
+  if (name.empty()) return "must not be empty";
+  for (unsigned char c : name)
+    if (c == ',' || c == '"' || c < 0x20 || c == 0x7f)
+      return "must not contain commas, quotes or control characters (it is a CSV field)";
+  return std::nullopt;
+}
+
+// Bodies with the same geometry share one chain fit and one Shape (core/shape.h: identical
+// bodies hold one shared_ptr), and a chain to a tolerance is searched for once.
+struct ShapeCache {
+  std::map<std::string, GeometryInput> geometries;  // by the geometry object's text
+  std::map<std::pair<std::string, double>, std::shared_ptr<const Shape>> shapes;  // and shift
+};
+
+SceneBody readBody(Reader& in, const Json& v, const std::string& path, ShapeCache& cache) {
+  in.setBody("");
+  in.object(v, path);
+  SceneBody body;
+  const std::string nameKey = field(path, "name");
+  body.name = in.string(in.require(v, path, "name"), nameKey);
+  if (auto problem = nameProblem(body.name)) in.fail(nameKey, *problem);
+  in.setBody(body.name);
+
+  const Json* geometryJson = in.find(v, "geometry");
+  const std::string geometryKey = geometryJson ? geometryJson->dump() : std::string();
+  auto cached = cache.geometries.find(geometryKey);
+  if (cached == cache.geometries.end())
+    cached = cache.geometries.emplace(geometryKey, readGeometry(in, v, path)).first;
+  const GeometryInput& geo = cached->second;
+  const MassInput mass = readMass(in, v, path, geo);
+  body.geometryType = geo.type;
+  body.mass = mass.mass;
+  body.originShiftX = mass.shift;
+  auto& shape = cache.shapes[{geometryKey, mass.shift}];
+  if (!shape)
+    shape = makeChainShape(mass.shift != 0.0 ? shiftedChain(geo.chain, mass.shift) : geo.chain);
+  body.shape = shape;
+  body.sphereCount = body.shape->chain.size();
+  body.chainDeviation = geo.deviation;
+  body.chainSideDeviation = geo.sideDeviation;
+
+  BodyState& s = body.initial;
+  s.positionInertial = in.optionalVec3(v, path, "position");
+  if (const Json* q = in.find(v, "orientation")) {
+    const std::string key = field(path, "orientation");
+    const Eigen::Vector4d c = in.vector<4>(*q, key, "a unit quaternion [w, x, y, z]");
+    const double norm = c.norm();
+    if (!(std::abs(norm - 1.0) <= kUnitQuaternionTolerance))
+      in.fail(key, "is not a unit quaternion (|q| = " + formatDouble(norm) + ")");
+    s.orientation = Quat(c(0) / norm, c(1) / norm, c(2) / norm, c(3) / norm);
+  }
+  s.velocityInertial = in.optionalVec3(v, path, "velocity");
+  s.omegaBody = in.optionalVec3(v, path, "angular_velocity");
+  return body;
+}
+
+}  // namespace
+
+InputError::InputError(std::string file, std::string key, std::string body, std::string problem)
+    : std::runtime_error([&] {
+        std::string m = file;
+        if (!key.empty()) m += ": " + key;
+        if (!body.empty()) m += " (body " + clip(Json(body).dump()) + ")";
+        m += ": " + problem;
+        return clip(m, 1000);
+      }()),
+      file_(std::move(file)),
+      key_(std::move(key)),
+      body_(std::move(body)),
+      problem_(std::move(problem)) {}
+
+Scene parseScene(const std::string& text, const std::filesystem::path& file) {
+  const std::string fileName = file.string();
+  Json root;
+  try {
+    root = Json::parse(text);
+  } catch (const Json::exception& e) {
+    throwParseFailure(text, fileName, e.what());
+  }
+  Reader in(fileName);
+  if (!root.is_object()) in.fail("", "a scene must be a JSON object, got " + describe(root));
+
+  Scene scene;
+  scene.file = file;
+  const Json* name = in.find(root, "name");
+  scene.name = name ? in.string(*name, "name") : file.stem().string();
+  scene.duration = in.positive(in.require(root, "", "duration"), "duration");
+  scene.timeStep = in.positive(in.require(root, "", "time_step"), "time_step");
+  if (scene.duration / scene.timeStep > kMaxSteps)
+    in.fail("time_step", "duration / time_step is more than 1e10 steps (duration " +
+                             formatDouble(scene.duration) + " s, time_step " +
+                             formatDouble(scene.timeStep) + " s)");
+  scene.gravity = in.optionalVec3(root, "", "gravity");
+  if (const Json* cr = in.find(root, "restitution")) {
+    scene.restitution = in.number(*cr, "restitution");
+    if (!(scene.restitution >= 0.0 && scene.restitution <= 1.0))
+      in.fail("restitution", "must be in [0, 1], got " + formatDouble(scene.restitution));
+  }
+  if (const Json* interval = in.find(root, "output_interval")) {
+    scene.outputInterval = in.number(*interval, "output_interval");
+    if (scene.outputInterval < 0.0)
+      in.fail("output_interval", "must not be negative, got " + formatDouble(scene.outputInterval));
+  }
+
+  const Json& bodies = in.array(in.require(root, "", "bodies"), "bodies", "an array of bodies");
+  if (bodies.empty()) in.fail("bodies", "is empty (a scene needs at least one body)");
+  std::map<std::string, std::size_t> seen;
+  ShapeCache cache;
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const std::string path = element("bodies", i);
+    SceneBody body = readBody(in, bodies[i], path, cache);
+    if (const auto [it, inserted] = seen.emplace(body.name, i); !inserted)
+      in.fail(field(path, "name"),
+              "duplicate body name (also bodies[" + std::to_string(it->second) + "])");
+    scene.bodies.push_back(std::move(body));
+  }
+  return scene;
+}
+
+Scene readScene(const std::filesystem::path& file) {
+  const std::string fileName = file.string();
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw InputError(fileName, "", "", "is a directory, not a scene file");
+  std::FILE* f = std::fopen(fileName.c_str(), "rb");
+  if (!f) throw InputError(fileName, "", "", std::string("cannot open: ") + std::strerror(errno));
+  std::string text;
+  char buffer[1 << 16];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) {
+    text.append(buffer, n);
+    if (text.size() > kMaxSceneBytes) {
+      std::fclose(f);
+      throw InputError(fileName, "", "", "is larger than 64 MiB: not a scene file");
+    }
+  }
+  const bool readFailed = std::ferror(f) != 0;
+  const int readErrno = errno;
+  std::fclose(f);
+  if (readFailed)
+    throw InputError(fileName, "", "", std::string("cannot read: ") + std::strerror(readErrno));
+  return parseScene(text, file);
+}
+
+void registerBodies(const Scene& scene, CollisionService& service) {
+  for (const SceneBody& b : scene.bodies) service.addBody(b.shape, b.mass);
+}
+
+std::vector<BodyState> initialStates(const Scene& scene) {
+  std::vector<BodyState> states;
+  states.reserve(scene.bodies.size());
+  for (const SceneBody& b : scene.bodies) states.push_back(b.initial);
+  return states;
+}
+
+}  // namespace scatter::io

@@ -1,0 +1,282 @@
+// io::readScene: every bad-input rule of docs/interface.md gives an InputError naming the file,
+// the key and the body; good scenes parse with the contract's defaults; density gives the mass
+// properties of the geometry and moves the body origin to the centroid.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "geometry/revolution_profile.h"
+#include "io/scene.h"
+#include "tests/io/bad_scenes.h"
+
+namespace scatter::io {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+constexpr double kPi = 3.14159265358979323846;
+
+class SceneReader : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("scatter_scene_reader_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path write(const std::string& text, const std::string& name = "scene.json") {
+    const fs::path p = dir_ / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p;
+  }
+  Scene read(const Json& scene) { return readScene(write(scene.dump())); }
+
+  fs::path dir_;
+};
+
+TEST_F(SceneReader, EveryBadInputRuleNamesFileKeyAndBody) {
+  const auto cases = scatter::testing::badScenes();
+  ASSERT_GT(cases.size(), 50u);
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.label);
+    const fs::path file = write(c.text, c.label + ".json");
+    try {
+      readScene(file);
+      ADD_FAILURE() << "no InputError for " << c.label;
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(file.string()), std::string::npos) << what;
+      EXPECT_NE(what.find(c.key), std::string::npos) << what;
+      if (!c.body.empty())
+        EXPECT_NE(what.find("(body \"" + c.body + "\")"), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+      EXPECT_FALSE(e.problem().empty());
+    }
+  }
+}
+
+TEST_F(SceneReader, MissingFileAndDirectory) {
+  const fs::path missing = dir_ / "nope.json";
+  try {
+    readScene(missing);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(missing.string()), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos) << e.what();
+  }
+  try {
+    readScene(dir_);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(SceneReader, ParseErrorGivesLineAndColumn) {
+  try {
+    readScene(write("{\n \"duration\": 1,\n \"time_step\": tru\n}"));
+    FAIL();
+  } catch (const InputError& e) {
+    // Where the bad token begins (nlohmann says where it stopped reading: line 4).
+    EXPECT_NE(std::string(e.what()).find("line 3, column 2:"), std::string::npos) << e.what();
+    EXPECT_EQ(e.key(), "time_step");
+  }
+  // An overflowing number has no position in nlohmann's message; the reader finds it.
+  try {
+    readScene(write("{\"duration\": 1,\n\"time_step\": 1e-3,\n  \"gravity\": [0, 0, 1e999]}"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "gravity[2]");
+    EXPECT_NE(std::string(e.what()).find("line 3, column 21"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(SceneReader, GoodSceneParsesWithValuesAndDefaults) {
+  const Scene s = read(scatter::testing::baseScene());
+  EXPECT_EQ(s.name, "base");
+  EXPECT_EQ(s.duration, 0.002);
+  EXPECT_EQ(s.timeStep, 1e-4);
+  EXPECT_EQ(s.gravity, Vec3(0, 0, -9.81));
+  EXPECT_EQ(s.restitution, 0.5);
+  EXPECT_EQ(s.outputInterval, 1e-3);
+  ASSERT_EQ(s.bodies.size(), 3u);
+  EXPECT_EQ(s.bodies[0].name, "a");
+  EXPECT_EQ(s.bodies[0].geometryType, "sphere");
+  EXPECT_EQ(s.bodies[0].mass.mass, 1.0);
+  EXPECT_EQ(s.bodies[0].mass.inertiaBody, Mat3(Vec3(0.001, 0.001, 0.001).asDiagonal()));
+  EXPECT_EQ(s.bodies[0].initial.velocityInertial, Vec3(1, 0, 0));
+  EXPECT_TRUE(s.bodies[0].shape->isCentredSphere);
+  EXPECT_EQ(s.bodies[1].shape->chain.size(), 2);
+  EXPECT_EQ(s.bodies[1].initial.positionInertial, Vec3(1, 0, 0));
+  EXPECT_EQ(s.bodies[2].geometryType, "revolution");
+  EXPECT_EQ(s.bodies[2].sphereCount, 8);
+  ASSERT_TRUE(s.bodies[2].chainDeviation.has_value());
+  EXPECT_GT(*s.bodies[2].chainDeviation, 0.0);
+  EXPECT_EQ(s.bodies[2].mass.inertiaBody(1, 1), 5e-5);
+  // Explicit mass: the profile's x values are relative to the c.g. as given.
+  EXPECT_EQ(s.bodies[2].originShiftX, 0.0);
+  EXPECT_LT(s.bodies[2].shape->chain.x.front(), -0.04);
+  EXPECT_FALSE(s.bodies[1].chainDeviation.has_value());
+
+  Json minimal = Json::parse(R"({"duration": 1, "time_step": 0.1, "bodies": [
+      {"name": "x", "geometry": {"type": "sphere", "radius": 1}, "mass": 1, "inertia": [1, 1, 1]}]})");
+  const Scene m = read(minimal);
+  EXPECT_EQ(m.name, "scene");  // the file's stem
+  EXPECT_EQ(m.gravity, Vec3::Zero());
+  EXPECT_EQ(m.restitution, 1.0);
+  EXPECT_EQ(m.outputInterval, 0.0);
+  const BodyState& b = m.bodies[0].initial;
+  EXPECT_EQ(b.positionInertial, Vec3::Zero());
+  EXPECT_EQ(b.orientation.coeffs(), Quat::Identity().coeffs());
+  EXPECT_EQ(b.velocityInertial, Vec3::Zero());
+  EXPECT_EQ(b.omegaBody, Vec3::Zero());
+}
+
+TEST_F(SceneReader, RegistersBodiesInSceneOrder) {
+  const Scene s = read(scatter::testing::baseScene());
+  CollisionService service;
+  registerBodies(s, service);
+  ASSERT_EQ(service.bodyCount(), 3);
+  EXPECT_EQ(service.massProperties(2).mass, 0.2);
+  EXPECT_EQ(initialStates(s)[1].positionInertial, Vec3(1, 0, 0));
+}
+
+TEST_F(SceneReader, UnknownKeysAreIgnored) {
+  Json scene = scatter::testing::baseScene();
+  scene["comment"] = "extend, never break";
+  scene["bodies"][0]["colour"] = {{"r", 1}};
+  scene["bodies"][0]["geometry"]["finish"] = "matte";
+  EXPECT_EQ(read(scene).bodies.size(), 3u);
+}
+
+TEST_F(SceneReader, QuaternionWithinRoundOffIsNormalised) {
+  Json scene = scatter::testing::baseScene();
+  const double c = std::sqrt(0.5) * (1.0 + 5e-10);
+  scene["bodies"][0]["orientation"] = {c, 0, c, 0};
+  const Quat q = read(scene).bodies[0].initial.orientation;
+  EXPECT_NEAR(q.norm(), 1.0, 1e-15);
+  EXPECT_NEAR(q.w(), std::sqrt(0.5), 1e-15);
+  EXPECT_NEAR(q.y(), std::sqrt(0.5), 1e-15);
+}
+
+TEST_F(SceneReader, FullInertiaMatrixIsAccepted) {
+  Json scene = scatter::testing::baseScene();
+  scene["bodies"][0]["inertia"] = {{2e-3, 1e-4, 0}, {1e-4, 2e-3, 0}, {0, 0, 3e-3}};
+  const Mat3 I = read(scene).bodies[0].mass.inertiaBody;
+  EXPECT_EQ(I(0, 1), 1e-4);
+  EXPECT_EQ(I(1, 0), 1e-4);
+  EXPECT_EQ(I(2, 2), 3e-3);
+}
+
+TEST_F(SceneReader, DensitySphereUsesExactFormulas) {
+  Json scene = scatter::testing::baseScene();
+  Json& a = scene["bodies"][0];
+  a.erase("mass");
+  a.erase("inertia");
+  a["density"] = 7800.0;
+  const SceneBody b = read(scene).bodies[0];
+  const double r = 0.05, m = 7800.0 * 4.0 / 3.0 * kPi * r * r * r;
+  EXPECT_NEAR(b.mass.mass, m, 1e-13 * m);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(b.mass.inertiaBody(k, k), 0.4 * m * r * r, 1e-13 * m * r * r);
+  EXPECT_EQ(b.originShiftX, 0.0);
+}
+
+TEST_F(SceneReader, DensityChainIsTheUnionOfItsSpheresAboutItsCentroid) {
+  // Two equal spheres of radius r, centres d apart: two balls less the lens they share,
+  // V = 2 (4/3) pi r^3 - pi (4r + d)(2r - d)^2 / 12. Placed off the origin, the chain is
+  // moved so its centroid (the middle) is the body origin.
+  Json scene = scatter::testing::baseScene();
+  const double r = 0.01, d = 0.012, rho = 2000.0;
+  scene["bodies"][1]["geometry"]["spheres"] = {{0.3, r}, {0.3 + d, r}};
+  scene["bodies"][1]["density"] = rho;
+  const SceneBody b = read(scene).bodies[1];
+  const double volume =
+      2.0 * 4.0 / 3.0 * kPi * r * r * r - kPi * (4 * r + d) * (2 * r - d) * (2 * r - d) / 12.0;
+  EXPECT_NEAR(b.mass.mass, rho * volume, 1e-11 * rho * volume);
+  EXPECT_NEAR(b.originShiftX, -(0.3 + d / 2), 1e-12);
+  EXPECT_NEAR(b.shape->chain.x[0], -d / 2, 1e-12);
+  EXPECT_NEAR(b.shape->chain.x[1], d / 2, 1e-12);
+  // One sphere alone is a sphere, wherever the file put it.
+  scene["bodies"][1]["geometry"]["spheres"] = {{0.25, r}};
+  const SceneBody one = read(scene).bodies[1];
+  const double m = rho * 4.0 / 3.0 * kPi * r * r * r;
+  EXPECT_NEAR(one.mass.mass, m, 1e-11 * m);
+  EXPECT_NEAR(one.mass.inertiaBody(1, 1), 0.4 * m * r * r, 1e-11 * m * r * r);
+  EXPECT_NEAR(one.shape->chain.x[0], 0.0, 1e-15);
+}
+
+TEST_F(SceneReader, DensityRevolutionUsesTheTrueProfile) {
+  // A cylinder R = 0.02, L = 0.1 from x = 0 to 0.1: m = rho pi R^2 L, Ixx = m R^2 / 2,
+  // Iyy = m (3 R^2 + L^2) / 12 about the centroid at x = 0.05, which becomes the origin.
+  Json scene = scatter::testing::baseScene();
+  const double R = 0.02, L = 0.1, rho = 2700.0;
+  Json& c = scene["bodies"][2];
+  c.erase("mass");
+  c.erase("inertia");
+  c["density"] = rho;
+  c["geometry"] = {{"type", "revolution"}, {"spheres", 20}, {"profile", {{0.0, R}, {L, R}}}};
+  const SceneBody b = read(scene).bodies[2];
+  const double m = rho * kPi * R * R * L;
+  EXPECT_NEAR(b.mass.mass, m, 1e-12 * m);
+  EXPECT_NEAR(b.mass.inertiaBody(0, 0), 0.5 * m * R * R, 1e-12 * m * R * R);
+  EXPECT_NEAR(b.mass.inertiaBody(1, 1), m * (3 * R * R + L * L) / 12.0, 1e-12 * m * L * L);
+  EXPECT_NEAR(b.mass.inertiaBody(2, 2), b.mass.inertiaBody(1, 1), 1e-18);
+  EXPECT_NEAR(b.originShiftX, -L / 2, 1e-15);
+  EXPECT_NEAR(b.shape->chain.x.front(), -b.shape->chain.x.back(), 1e-15);  // symmetric about 0
+  EXPECT_EQ(b.sphereCount, 20);
+
+  // A cone, base radius R at x = 0 to the tip at x = H: m = rho pi R^2 H / 3, centroid H / 4.
+  const double H = 0.08;
+  c["geometry"]["profile"] = {{0.0, R}, {H, 0.0}};
+  const SceneBody cone = read(scene).bodies[2];
+  const double mc = rho * kPi * R * R * H / 3.0;
+  EXPECT_NEAR(cone.mass.mass, mc, 1e-12 * mc);
+  EXPECT_NEAR(cone.originShiftX, -H / 4, 1e-15);
+  EXPECT_NEAR(cone.mass.inertiaBody(0, 0), 0.3 * mc * R * R, 1e-12 * mc * R * R);
+}
+
+TEST_F(SceneReader, RevolutionToToleranceMeetsIt) {
+  // The corners at x = -0.03 and 0.03 keep every chain about 0.28 mm from the surface (see
+  // bad_scenes.h); 1 mm is met.
+  Json scene = scatter::testing::baseScene();
+  Json& g = scene["bodies"][2]["geometry"];
+  g.erase("spheres");
+  g["tolerance"] = 1e-3;
+  g["profile"] = {{-0.05, 0.0}, {-0.03, 0.01}, {0.03, 0.01}, {0.05, 0.0}};
+  const SceneBody b = read(scene).bodies[2];
+  ASSERT_TRUE(b.chainDeviation.has_value());
+  ASSERT_TRUE(b.chainSideDeviation.has_value());
+  EXPECT_LE(*b.chainSideDeviation, 1e-3);
+  EXPECT_EQ(*b.chainDeviation, *b.chainSideDeviation);  // pointed ends: no end zones
+  EXPECT_EQ(b.sphereCount, b.shape->chain.size());
+  // The same rule as geometry's own search: the fewest spheres that meet it.
+  RevolutionProfile p{{{-0.05, 0.0}, {-0.03, 0.01}, {0.03, 0.01}, {0.05, 0.0}}};
+  EXPECT_EQ(b.sphereCount, chainFromProfileTolerance(p, 1e-3).chain.size());
+  EXPECT_GT(chainFromProfile(p, b.sphereCount - 1).sideDeviation, 1e-3);
+}
+
+TEST_F(SceneReader, ErrorMessageFormat) {
+  Json scene = scatter::testing::baseScene();
+  scene["bodies"][1]["geometry"]["spheres"][0][1] = 0;
+  const fs::path file = write(scene.dump());
+  try {
+    readScene(file);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), file.string() +
+                                         ": bodies[1].geometry.spheres[0][1] (body \"b\"): sphere "
+                                         "radius must be positive, got 0");
+    EXPECT_EQ(e.key(), "bodies[1].geometry.spheres[0][1]");
+    EXPECT_EQ(e.body(), "b");
+  }
+}
+
+}  // namespace
+}  // namespace scatter::io
