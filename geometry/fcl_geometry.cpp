@@ -5,6 +5,7 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <vector>
@@ -88,12 +89,18 @@ std::optional<ElementContact> fclContact(const FclGeometry& a, const FclPose& po
                    transformOf(poseB, partB.offsetBody), request, result);
       for (std::size_t i = 0; i < result.numContacts(); ++i) {
         const fcl::Contactd& c = result.getContact(i);
-        const Vec3 normal = -c.normal;  // FCL: from A to B; model.md [11]: from B to A
+        // FCL's normal points from the contact's o1 to its o2; model.md [11] wants B to A. For
+        // a shape against a mesh FCL swaps the pair (its table has mesh-shape entries only)
+        // without turning the normal round, so o1 is then B: ask the contact, not the order.
+        const bool aFirst = c.o1 == partA.geometry.get();
+        const Vec3 normal = aFirst ? Vec3(-c.normal) : Vec3(c.normal);
+        // FCL 0.7's sphere-triangle test reports -(radius - distance); the others are >= 0.
+        const double depth = std::abs(c.penetration_depth);
         if (!c.pos.allFinite() || !normal.allFinite() || !(normal.squaredNorm() > 0.0)) continue;
         pointSum += c.pos;
         normalSum += normal.normalized();
-        if (c.penetration_depth > deepest) {
-          deepest = c.penetration_depth;
+        if (depth > deepest) {
+          deepest = depth;
           deepestNormal = normal.normalized();
         }
         ++count;
@@ -118,13 +125,33 @@ FclSeparation fclDistance(const FclGeometry& a, const FclPose& poseA, const FclG
   for (const auto& partA : a.impl().parts) {
     const fcl::Transform3d tfA = transformOf(poseA, partA.offsetBody);
     for (const auto& partB : b.impl().parts) {
+      const fcl::Transform3d tfB = transformOf(poseB, partB.offsetBody);
+      // In contact, FCL 0.7's sphere-triangle distance leaves the distance and points unset
+      // (garbage, often a tiny positive number): ask fcl::collide first and report 0 there.
+      fcl::CollisionRequestd touchRequest(1, /*enable_contact=*/true);
+      fcl::CollisionResultd touch;
+      fcl::collide(partA.geometry.get(), tfA, partB.geometry.get(), tfB, touchRequest, touch);
+      if (touch.numContacts() > 0) {
+        best.distance = 0.0;
+        best.nearestOnA = best.nearestOnB = touch.getContact(0).pos;
+        return best;
+      }
       fcl::DistanceResultd result;
-      fcl::distance(partA.geometry.get(), tfA, partB.geometry.get(),
-                    transformOf(poseB, partB.offsetBody), request, result);
+      fcl::distance(partA.geometry.get(), tfA, partB.geometry.get(), tfB, request, result);
       if (result.min_distance < best.distance) {
         best.distance = result.min_distance;
-        best.nearestOnA = result.nearest_points[0];
-        best.nearestOnB = result.nearest_points[1];
+        // As in fclContact, a shape against a mesh comes back in FCL's (mesh, shape) order;
+        // and FCL 0.7 gives the nearest points of a mesh-shape pair in each object's own
+        // frame (world frame for mesh-mesh and shape-shape).
+        const bool aFirst = result.o1 == partA.geometry.get();
+        Vec3 onA = result.nearest_points[aFirst ? 0 : 1];
+        Vec3 onB = result.nearest_points[aFirst ? 1 : 0];
+        if (partA.geometry->getObjectType() != partB.geometry->getObjectType()) {
+          onA = tfA * onA;
+          onB = tfB * onB;
+        }
+        best.nearestOnA = onA;
+        best.nearestOnB = onB;
       }
     }
   }

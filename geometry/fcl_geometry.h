@@ -3,8 +3,9 @@
 // fcl_geometry.cpp; everything else works with these project types.
 //
 // Contract: inertial frame. The normal is B's outward normal, pointing from B towards A
-// (model.md [11]); FCL's own normal points from its first object to its second, and is turned
-// round here. Touching counts as contact. FCL reports up to kMaxFclContacts contacts for a
+// (model.md [11]); FCL's own normal points from its contact's first object to its second (for
+// a sphere against a mesh FCL puts the mesh first), and is turned round here as needed. Depth
+// is >= 0. Touching counts as contact. FCL reports up to kMaxFclContacts contacts for a
 // pair (one per intersecting triangle pair for meshes); they are reduced to one as the paper
 // reduces sphere pairs: the points averaged, the normals averaged and renormalised (the
 // deepest contact's normal if they cancel), the depth the largest.
@@ -44,9 +45,12 @@ struct FclPose {
 std::optional<ElementContact> fclContact(const FclGeometry& a, const FclPose& poseA,
                                          const FclGeometry& b, const FclPose& poseB);
 
+// The least distance between a and b, > 0 apart. In contact (as fclContact would find it) the
+// distance is 0 and both points are one contact point: FCL's penetration depths are not a
+// distance (use fclContact).
 struct FclSeparation {
-  double distance = 0.0;          // > 0 apart; FCL gives <= 0 (unreliable depth) in contact
-  Vec3 nearestOnA = Vec3::Zero();  // inertial
+  double distance = 0.0;
+  Vec3 nearestOnA = Vec3::Zero();  // inertial, whatever frame FCL used
   Vec3 nearestOnB = Vec3::Zero();
 };
 FclSeparation fclDistance(const FclGeometry& a, const FclPose& poseA, const FclGeometry& b,
