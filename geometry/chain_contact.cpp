@@ -160,8 +160,9 @@ inline std::uint64_t nearSpheres(const double* x, const double* radius, int m, d
 }
 
 // Above this many spheres in B, the run of B's spheres that sphere k can reach is found by
-// binary search before pass 2; below it a branch-free pass over all of B is cheaper than the
-// search's mispredicted branches (bench/element_bench.cpp, docs/performance.md).
+// binary search before pass 2, which bounds the work for long chains. Up to it (the
+// benchmark's 12-sphere chains, bench/element_bench.cpp) pass 2 runs over all of B, a few
+// SSE2 steps with no data-dependent branch; the crossover has not been measured.
 constexpr int kWindowSearchAbove = 16;
 
 }  // namespace
