@@ -21,7 +21,7 @@ struct Placement {
   Vec3 sphereCenter;
   double sphereRadius;
   CylinderInertial cylinder;
-  Vec3 chainOrigin;  // the chain's origin and axis, inertial (chain shapes)
+  Vec3 elementOrigin;  // the chain's origin (chain shapes) or the c.g. (meshes), inertial
   Vec3 chainAxis;
 };
 
@@ -31,14 +31,16 @@ std::optional<ElementContact> elementTest(const Shape& shapeA, const Placement& 
                                           const BodyState& stateA, const Shape& shapeB,
                                           const Placement& b, const BodyState& stateB) {
   if (shapeA.model == ElementModel::kSphereChain && shapeB.model == ElementModel::kSphereChain)
-    return chainContact({&shapeA.chain, a.chainOrigin, a.chainAxis},
-                        {&shapeB.chain, b.chainOrigin, b.chainAxis});
+    return chainContact({&shapeA.chain, a.elementOrigin, a.chainAxis},
+                        {&shapeB.chain, b.elementOrigin, b.chainAxis});
   auto fclPose = [](const Shape& shape, const Placement& p, const BodyState& state) {
     if (shape.model == ElementModel::kMesh) return FclPose{state.positionInertial, p.rotation};
-    return FclPose{p.chainOrigin, p.rotation * shape.chainFrameBody};
+    return FclPose{p.elementOrigin, p.rotation * shape.chainFrameBody};
   };
-  return fclContact(shapeA.fclGeometry(), fclPose(shapeA, a, stateA), shapeB.fclGeometry(),
-                    fclPose(shapeB, b, stateB));
+  auto contact = fclContact(shapeA.fclGeometry(), fclPose(shapeA, a, stateA),
+                            shapeB.fclGeometry(), fclPose(shapeB, b, stateB));
+  if (contact) contact->pointFromB = contact->point - b.elementOrigin;
+  return contact;
 }
 
 using PairList = std::vector<std::pair<BodyId, BodyId>>;
@@ -115,7 +117,9 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
     p.sphereCenter = states[i].positionInertial + p.rotation * shape.boundingSphere.centerBody;
     p.sphereRadius = shape.boundingSphere.radius;
     p.cylinder = placeCylinder(shape.boundingCylinder, states[i].positionInertial, p.rotation);
-    p.chainOrigin = states[i].positionInertial + p.rotation * shape.chainOriginBody;
+    p.elementOrigin = shape.model == ElementModel::kMesh
+                          ? states[i].positionInertial
+                          : Vec3(states[i].positionInertial + p.rotation * shape.chainOriginBody);
     p.chainAxis = p.rotation * shape.chainFrameBody.col(0);  // n_axis = b^T e_x [3]
   }
 
@@ -145,8 +149,12 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
     const auto element = elementTest(shapeA, a, states[i], shapeB, b, states[j]);
     if (!element) continue;
     ++counters.element.pairsPassed;
+    // Arms [24] from B's placement: exact differences of nearby positions, never of the
+    // far-from-origin point (see Contact::armA).
+    const Vec3 fromB = element->pointFromB + (b.elementOrigin - states[j].positionInertial);
+    const Vec3 bToA = states[j].positionInertial - states[i].positionInertial;
     contacts.push_back({i, j, element->point, element->normal, element->depth,
-                        element->touchingPairs});
+                        element->touchingPairs, fromB + bToA, fromB});
   }
   if (countersOut) *countersOut = counters;
   return contacts;
@@ -168,9 +176,9 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
     bool anyApplied = false;
     for (std::size_t k = 0; k < report.contacts.size(); ++k) {
       const Contact& c = report.contacts[k];
-      const ContactImpulse r = resolveContact(
+      const ContactImpulse r = resolveContactAtArms(
           states[c.bodyA], bodies_[c.bodyA].mass, dcm[c.bodyA], states[c.bodyB],
-          bodies_[c.bodyB].mass, dcm[c.bodyB], c.pointInertial, c.normalInertial,
+          bodies_[c.bodyB].mass, dcm[c.bodyB], c.armA, c.armB, c.normalInertial,
           settings_.restitution);
       if (!r.applied) continue;
       anyApplied = true;
@@ -183,8 +191,8 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   // The bound was reached: say whether something still approaches.
   for (const Contact& c : report.contacts) {
     BodyState a = states[c.bodyA], b = states[c.bodyB];
-    if (resolveContact(a, bodies_[c.bodyA].mass, dcm[c.bodyA], b, bodies_[c.bodyB].mass,
-                       dcm[c.bodyB], c.pointInertial, c.normalInertial, settings_.restitution)
+    if (resolveContactAtArms(a, bodies_[c.bodyA].mass, dcm[c.bodyA], b, bodies_[c.bodyB].mass,
+                             dcm[c.bodyB], c.armA, c.armB, c.normalInertial, settings_.restitution)
             .applied) {
       report.sweepLimitReached = true;
       break;

@@ -16,6 +16,11 @@ struct Contact {
   Vec3 normalInertial = Vec3::UnitZ();  // unit, B's outward normal, B towards A [11]
   double depth = 0.0;                   // largest element overlap, m
   int touchingElementPairs = 0;
+  // The moment arms r_A = c - R_A, r_B = c - R_B of [24], inertial axes, formed from
+  // positions relative to the bodies (not by subtracting pointInertial, which at 1e7 m from
+  // the origin has lost 9 digits of a 10 cm arm).
+  Vec3 armA = Vec3::Zero();
+  Vec3 armB = Vec3::Zero();
 };
 
 // One impulse applied by the resolution loop (a pair may get several in one call).

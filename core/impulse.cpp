@@ -7,10 +7,16 @@ namespace scatter {
 ContactImpulse resolveContact(BodyState& a, const MassProperties& massA, const Mat3& dcmA,
                               BodyState& b, const MassProperties& massB, const Mat3& dcmB,
                               const Vec3& pointInertial, const Vec3& normal, double restitution) {
+  return resolveContactAtArms(a, massA, dcmA, b, massB, dcmB, pointInertial - a.positionInertial,
+                              pointInertial - b.positionInertial, normal, restitution);
+}
+
+ContactImpulse resolveContactAtArms(BodyState& a, const MassProperties& massA, const Mat3& dcmA,
+                                    BodyState& b, const MassProperties& massB, const Mat3& dcmB,
+                                    const Vec3& armInertialA, const Vec3& armInertialB,
+                                    const Vec3& normal, double restitution) {
   const Vec3 normalA = -normal;  // [18]
   const Vec3& normalB = normal;
-  const Vec3 armInertialA = pointInertial - a.positionInertial;
-  const Vec3 armInertialB = pointInertial - b.positionInertial;
   const Vec3 armA = impulseMomentArm(dcmA, armInertialA, normalA);
   const Vec3 armB = impulseMomentArm(dcmB, armInertialB, normalB);
 

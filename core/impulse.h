@@ -53,4 +53,12 @@ ContactImpulse resolveContact(BodyState& a, const MassProperties& massA, const M
                               BodyState& b, const MassProperties& massB, const Mat3& dcmB,
                               const Vec3& pointInertial, const Vec3& normal, double restitution);
 
+// The same with the moment arms r_A = c - R_A and r_B = c - R_B (inertial) given [24]: what
+// the collision service uses, as it forms the arms from positions relative to the bodies, so
+// bodies far from the inertial origin keep the digits of their arms.
+ContactImpulse resolveContactAtArms(BodyState& a, const MassProperties& massA, const Mat3& dcmA,
+                                    BodyState& b, const MassProperties& massB, const Mat3& dcmB,
+                                    const Vec3& armInertialA, const Vec3& armInertialB,
+                                    const Vec3& normal, double restitution);
+
 }  // namespace scatter

@@ -32,10 +32,13 @@ struct ContactAverage {
     ++count;
   }
 
-  std::optional<ElementContact> finish() const {
+  // Points are summed relative to B's c.g. (`origin`): far from the inertial origin the
+  // centres keep their digits, and so do R and the normal [8], [11].
+  std::optional<ElementContact> finish(const Vec3& origin) const {
     if (count == 0) return std::nullopt;
     ElementContact contact;
-    contact.point = pointSum / count;
+    contact.pointFromB = pointSum / count;
+    contact.point = origin + contact.pointFromB;
     const double length = normalSum.norm();
     contact.normal = length > 1e-9 * count ? Vec3(normalSum / length) : deepestNormal;
     contact.depth = deepest;
@@ -231,8 +234,8 @@ std::optional<ElementContact> chainContact(const ChainPlacement& a, const ChainP
         while (near != 0) {
           const int l = lBase + std::countr_zero(near);
           near &= near - 1;
-          const Vec3 centerA = a.origin + xa[k] * a.axis;
-          const Vec3 centerB = b.origin + xb[l] * b.axis;
+          const Vec3 centerA = d + xa[k] * a.axis;  // relative to B's c.g.
+          const Vec3 centerB = xb[l] * b.axis;
           const SpherePairContact pair =
               spherePairContact(centerA, ra[k], centerB, rb[l],
                                 fallback.get(centerA - centerB, ra[k] + rb[l]));
@@ -241,22 +244,23 @@ std::optional<ElementContact> chainContact(const ChainPlacement& a, const ChainP
       }
     }
   }
-  return average.finish();
+  return average.finish(b.origin);
 }
 
 std::optional<ElementContact> chainContactAllPairs(const ChainPlacement& a,
                                                    const ChainPlacement& b) {
   const Vec3 fallback = chainFallbackNormal(a.origin, b.origin, lengthScale(a, b));
+  const Vec3 d = a.origin - b.origin;  // centres relative to B's c.g., as in chainContact
   ContactAverage average;
   for (int k = 0; k < a.chain->size(); ++k) {
     for (int l = 0; l < b.chain->size(); ++l) {
-      const SpherePairContact c = spherePairContact(
-          a.origin + a.chain->x[k] * a.axis, a.chain->radius[k],
-          b.origin + b.chain->x[l] * b.axis, b.chain->radius[l], fallback);
+      const SpherePairContact c = spherePairContact(d + a.chain->x[k] * a.axis, a.chain->radius[k],
+                                                    b.chain->x[l] * b.axis, b.chain->radius[l],
+                                                    fallback);
       if (c.touching) average.add(c);
     }
   }
-  return average.finish();
+  return average.finish(b.origin);
 }
 
 }  // namespace scatter

@@ -24,6 +24,7 @@ struct ChainPlacement {
 
 struct ElementContact {
   Vec3 point = Vec3::Zero();
+  Vec3 pointFromB = Vec3::Zero();  // point - B's placement origin, formed without it
   Vec3 normal = Vec3::UnitZ();  // unit, B's outward normal, B towards A
   double depth = 0.0;
   int touchingPairs = 0;

@@ -298,9 +298,9 @@ TEST(CollisionService, ClusterResolutionConservesMomentumAndEnergy) {
 // Bodies 1e7 m from the origin: the same contact (relative to the offset) and the same
 // velocities after it as at the origin, to the precision positions have there (ulp(1e7) is
 // 2^-29 m, about 2e-9 m). The relative placement is a multiple of that ulp, so both scenes are
-// exactly the same configuration. The element test works on inertial sphere centres, each
-// rounded to that ulp, so a pair normal R/|R| carries about ulp/|R| of error: the bound below
-// scales with the shortest touching |R|.
+// exactly the same configuration. The element test works on sphere centres relative to B's
+// c.g. [8], so the normal keeps its digits (1e-12 here; it would be ulp/|R|, ~1e-7, from
+// inertial centres), and only the contact point carries the ulp of its position.
 TEST(CollisionService, FarFromOriginSameAsAtOrigin) {
   const Vec3 offset(1e7, -1e7, 1e7);
   const double ulp = std::ldexp(1.0, -29);
@@ -342,7 +342,8 @@ TEST(CollisionService, FarFromOriginSameAsAtOrigin) {
     ASSERT_EQ(r1.contacts.size(), 1u) << trial;
     const Contact& c0 = r0.contacts[0];
     const Contact& c1 = r1.contacts[0];
-    const double normalTolerance = 16 * ulp / shortest;
+    ASSERT_LT(shortest, 1e300) << trial;
+    const double normalTolerance = 1e-12;
     EXPECT_EQ(c0.touchingElementPairs, c1.touchingElementPairs) << trial;
     EXPECT_LE((c1.pointInertial - offset - c0.pointInertial).norm(), 8 * ulp) << trial;
     EXPECT_LE((c1.normalInertial - c0.normalInertial).norm(), normalTolerance) << trial;

@@ -112,7 +112,7 @@ TEST(ChainContact, AverageOfTouchingPairs) {
     if (!c) continue;
     ++checked;
     ASSERT_EQ(c->touchingPairs, count);
-    ASSERT_EQ(c->depth, deepest);
+    ASSERT_NEAR(c->depth, deepest, 1e-15);  // chainContact rounds centres relative to B
     ASSERT_LE((c->point - pointSum / count).norm(), 1e-14);
     ASSERT_NEAR(c->normal.norm(), 1.0, 1e-15);
     if (normalSum.norm() > 1e-6) ASSERT_LE((c->normal - normalSum.normalized()).norm(), 1e-13);
