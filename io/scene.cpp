@@ -10,6 +10,8 @@
 
 #include "geometry/revolution_profile.h"
 #include "geometry/sphere_chain.h"
+#include "core/mesh_body.h"
+#include "io/mesh_import.h"
 #include "io/number_format.h"
 
 namespace scatter::io {
@@ -68,6 +70,7 @@ std::string element(const std::string& path, std::size_t index) {
 class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
+  const std::string& file() const { return file_; }
 
   [[noreturn]] void fail(const std::string& key, const std::string& problem) const {
     throw InputError(file_, key, body_, problem);
@@ -246,7 +249,89 @@ struct GeometryInput {
   double sphereRadius = 0;  // type "sphere"
   RevolutionProfile profile;
   std::optional<double> deviation, sideDeviation;
+  // type "mesh": the body (axes moved to the centroid when closed) and the element model's
+  // shape, the mesh's own or its sphere chain ("model": "chain").
+  std::shared_ptr<const MeshBody> meshBody;
+  std::shared_ptr<const Shape> meshShape;
+  bool meshClosed = false;
 };
+
+// Meshes read so far in this scene, by resolved path and scale: a file is imported, checked
+// and given its mass properties once however many bodies or geometries use it.
+using MeshCache = std::map<std::pair<std::string, double>, std::shared_ptr<const MeshBody>>;
+
+BvhKind readBvhKind(const Reader& in, const Json& g, const std::string& gpath) {
+  const Json* v = in.find(g, "bvh");
+  if (!v) return BvhKind::kObbRss;
+  const std::string key = field(gpath, "bvh");
+  const std::string name = in.string(*v, key);
+  if (name == "obbrss") return BvhKind::kObbRss;
+  if (name == "rss") return BvhKind::kRss;
+  if (name == "kios") return BvhKind::kIos;
+  in.fail(key, "unknown bounding volume " + clip(Json(name).dump()) + " (expected obbrss, rss or kios)");
+}
+
+void readMeshGeometry(const Reader& in, const Json& g, const std::string& gpath, MeshCache& meshes,
+                      GeometryInput& geo) {
+  const std::string fileKey = field(gpath, "file");
+  const std::string relative = in.string(in.require(g, gpath, "file"), fileKey);
+  if (relative.empty()) in.fail(fileKey, "is empty");
+  const std::filesystem::path path =
+      std::filesystem::path(in.file()).parent_path() / std::filesystem::path(relative);
+  const Json* scaleJson = in.find(g, "scale");
+  const double scale = scaleJson ? in.positive(*scaleJson, field(gpath, "scale")) : 1.0;
+  const BvhKind bvh = readBvhKind(in, g, gpath);
+
+  auto& body = meshes[{path.lexically_normal().string(), scale}];
+  bool closed = true;
+  if (!body) {
+    ImportedMesh imported;
+    try {
+      imported = importMesh(path, scale, fileKey);
+    } catch (const InputError& e) {
+      // The mesh's own problem, said as a problem of this scene's key.
+      in.fail(fileKey, e.file() + ": " + e.problem());
+    }
+    closed = imported.watertight();
+    if (closed) {
+      body = std::make_shared<const MeshBody>(makeMeshBody(std::move(imported.mesh), bvh));
+    } else {
+      // Open: no volume, so no centroid; the body origin stays at the mesh's own origin.
+      auto open = std::make_shared<MeshBody>();
+      open->shape = makeMeshShape(std::move(imported.mesh), Mat3::Identity(), bvh);
+      body = open;
+    }
+  }
+  closed = body->unitDensity.volume > 0.0;
+  geo.meshBody = body;
+  geo.meshClosed = closed;
+
+  const Json* modelJson = in.find(g, "model");
+  const std::string modelKey = field(gpath, "model");
+  const std::string model = modelJson ? in.string(*modelJson, modelKey) : std::string("mesh");
+  if (model == "mesh") {
+    if (in.find(g, "tolerance"))
+      in.fail(field(gpath, "tolerance"), "applies to \"model\": \"chain\" only");
+    geo.meshShape = bvh == body->shape->bvhKind ? body->shape
+                                                : makeMeshShape(*body->shape->mesh,
+                                                                body->principal.axes, bvh);
+    return;
+  }
+  if (model != "chain")
+    in.fail(modelKey, "unknown model " + clip(Json(model).dump()) + " (expected mesh or chain)");
+  if (!closed) in.fail(modelKey, "a chain needs a closed mesh (this one is open)");
+  const std::string tkey = field(gpath, "tolerance");
+  const double tolerance = in.positive(in.require(g, gpath, "tolerance"), tkey);
+  try {
+    const MeshChainFit fit = makeMeshChain(*body, tolerance);
+    geo.meshShape = fit.shape;
+    geo.chain = fit.fit.chain;
+    geo.deviation = fit.fit.maxDeviation;
+    geo.sideDeviation = fit.fit.sideDeviation;
+  } catch (const std::invalid_argument& e) {
+    in.fail(modelKey, e.what());
+  }
+}
 
 SphereChain shiftedChain(const SphereChain& chain, double shift) {
   std::vector<ChainSphere> spheres;
@@ -304,7 +389,8 @@ ChainFit fitToTolerance(const Reader& in, const RevolutionProfile& profile, doub
   }
 }
 
-GeometryInput readGeometry(const Reader& in, const Json& body, const std::string& path) {
+GeometryInput readGeometry(const Reader& in, const Json& body, const std::string& path,
+                           MeshCache& meshes) {
   const std::string gpath = field(path, "geometry");
   const Json& g = in.object(in.require(body, path, "geometry"), gpath);
   GeometryInput geo;
@@ -373,7 +459,7 @@ GeometryInput readGeometry(const Reader& in, const Json& body, const std::string
     geo.deviation = fit.maxDeviation;
     geo.sideDeviation = fit.sideDeviation;
   } else if (geo.type == "mesh") {
-    in.fail(typeKey, "mesh geometry is not supported yet (issue 3)");
+    readMeshGeometry(in, g, gpath, meshes, geo);
   } else {
     in.fail(typeKey, "unknown geometry type " + clip(Json(geo.type).dump()) +
                          " (expected sphere, sphere_chain, revolution or mesh)");
@@ -418,6 +504,14 @@ MassInput readMass(const Reader& in, const Json& body, const std::string& path,
       const double r = geo.sphereRadius;
       m = rho * (4.0 / 3.0) * 3.14159265358979323846 * r * r * r;
       I.diagonal().setConstant(0.4 * m * r * r);
+    } else if (geo.type == "mesh") {
+      // The mesh's exact mass properties, also for its chain model: the chain only stands in
+      // for the surface.
+      if (!geo.meshClosed)
+        in.fail(field(path, "density"),
+                "the mesh is open (not watertight), so it has no volume: give mass and inertia");
+      m = rho * geo.meshBody->unitDensity.volume;
+      I = rho * geo.meshBody->unitDensity.inertiaAboutCentroid;
     } else {
       const RevolutionMassProperties p = geo.type == "revolution"
                                              ? revolutionMassProperties(geo.profile)
@@ -460,6 +554,7 @@ std::optional<std::string> nameProblem(const std::string& name) {
 // bodies hold one shared_ptr), and a chain to a tolerance is searched for once.
 struct ShapeCache {
   std::map<std::string, GeometryInput> geometries;  // by the geometry object's text
+  MeshCache meshes;
   std::map<std::pair<std::string, double>, std::shared_ptr<const Shape>> shapes;  // and shift
 };
 
@@ -476,17 +571,18 @@ SceneBody readBody(Reader& in, const Json& v, const std::string& path, ShapeCach
   const std::string geometryKey = geometryJson ? geometryJson->dump() : std::string();
   auto cached = cache.geometries.find(geometryKey);
   if (cached == cache.geometries.end())
-    cached = cache.geometries.emplace(geometryKey, readGeometry(in, v, path)).first;
+    cached = cache.geometries.emplace(geometryKey, readGeometry(in, v, path, cache.meshes)).first;
   const GeometryInput& geo = cached->second;
   const MassInput mass = readMass(in, v, path, geo);
   body.geometryType = geo.type;
   body.mass = mass.mass;
   body.originShiftX = mass.shift;
   auto& shape = cache.shapes[{geometryKey, mass.shift}];
+  if (!shape && geo.meshShape) shape = geo.meshShape;
   if (!shape)
     shape = makeChainShape(mass.shift != 0.0 ? shiftedChain(geo.chain, mass.shift) : geo.chain);
   body.shape = shape;
-  body.sphereCount = body.shape->chain.size();
+  body.sphereCount = body.shape->model == ElementModel::kSphereChain ? body.shape->chain.size() : 0;
   body.chainDeviation = geo.deviation;
   body.chainSideDeviation = geo.sideDeviation;
 

@@ -1,5 +1,6 @@
 add_executable(scatter
   commands.cpp
+  import_command.cpp
   main.cpp
   progress_bar.cpp
 )

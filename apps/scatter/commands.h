@@ -31,4 +31,13 @@ struct CollideOptions {
 };
 int collide(const CollideOptions& options);
 
+struct ImportOptions {
+  std::string mesh;
+  double scale = 1.0;
+  double density = 1.0;  // kg/m^3; mass and inertia are reported for it
+  std::optional<double> chainTolerance;  // m: also derive the sphere chain of a mesh of revolution
+  std::string chainOut;                  // write that chain as a scene geometry object
+};
+int importMesh(const ImportOptions& options);
+
 }  // namespace scatter::app

@@ -41,13 +41,18 @@ int run(int argc, char** argv) {
                    "Bound on the sweeps of the impulse resolution loop (default 1000)")
       ->check(CLI::Range(1, std::numeric_limits<int>::max()));
 
-  std::string mesh;
-  double scale = 1.0, density = 1.0;
-  CLI::App* import =
-      app.add_subcommand("import", "Describe a mesh as a body (not implemented yet)");
-  import->add_option("mesh", mesh, "Mesh file")->required();
-  import->add_option("--scale", scale, "Scale factor");
-  import->add_option("--density", density, "Density, kg/m^3");
+  ImportOptions imp;
+  double chainTolerance = 0.0;
+  CLI::App* import = app.add_subcommand(
+      "import", "Describe a mesh (any format assimp reads) as a body: one JSON object");
+  import->add_option("mesh", imp.mesh, "Mesh file")->required();
+  import->add_option("--scale", imp.scale, "Scale factor to metres (default 1)");
+  import->add_option("--density", imp.density, "Density, kg/m^3 (default 1)");
+  CLI::Option* chainOption = import->add_option(
+      "--chain-tolerance", chainTolerance,
+      "Also derive the sphere chain of a mesh of revolution to this side deviation, m");
+  import->add_option("--chain-out", imp.chainOut,
+                     "Write that chain as a scene geometry object (JSON) to this file");
 
   try {
     app.parse(argc, argv);
@@ -60,8 +65,8 @@ int run(int argc, char** argv) {
   if (simulate->parsed()) return scatter::app::simulate(sim);
   if (collide->parsed()) return scatter::app::collide(col);
   if (import->parsed()) {
-    std::fprintf(stderr, "scatter import: mesh import is not implemented yet\n");
-    return kExitRunFailed;
+    if (chainOption->count() > 0) imp.chainTolerance = chainTolerance;
+    return scatter::app::importMesh(imp);
   }
   reportError("no command given (run scatter --help)");
   return kExitBadInput;

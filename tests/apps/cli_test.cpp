@@ -182,10 +182,58 @@ TEST_F(Cli, OutIsAFileExitsTwo) {
   EXPECT_EQ(slurp(file), "not a directory");
 }
 
-TEST_F(Cli, ImportIsNotImplementedYet) {
+TEST_F(Cli, ImportOfAMissingMeshExitsTwo) {
   const Outcome r = scatter("import " + quote(dir_ / "x.stl") + " --scale 2 --density 1000");
-  EXPECT_EQ(r.status, 1);
-  EXPECT_EQ(r.err, "scatter import: mesh import is not implemented yet\n");
+  EXPECT_EQ(r.status, 2);
+  expectOneLine(r);
+  EXPECT_NE(r.err.find("x.stl"), std::string::npos) << r.err;
+}
+
+// docs/interface.md, `scatter import`: every contract key, and mass = density * volume with
+// the inertia scaling with density and with scale^5.
+TEST_F(Cli, ImportDescribesTheMeshAsABody) {
+  const fs::path mesh = kSource / "meshes/submunition-coarse.stl";
+  const Outcome one = scatter("import " + quote(mesh) + " --density 1000");
+  ASSERT_EQ(one.status, 0) << one.err;
+  const Json a = Json::parse(one.out);
+  for (const char* key : {"volume", "centroid", "mass", "inertia", "principal_moments",
+                          "bounding_sphere", "bounding_cylinder", "triangles", "watertight"})
+    EXPECT_TRUE(a.contains(key)) << key;
+  EXPECT_TRUE(a["watertight"].get<bool>());
+  EXPECT_EQ(a["triangles"].get<int>(), 512);
+  EXPECT_NEAR(a["mass"].get<double>(), 1000 * a["volume"].get<double>(), 1e-15);
+  EXPECT_NEAR(a["bounding_cylinder"]["length"].get<double>(), 0.30, 1e-6);
+  EXPECT_NEAR(a["bounding_cylinder"]["radius"].get<double>(), 0.03, 1e-6);
+  const Outcome two = scatter("import " + quote(mesh) + " --density 1000 --scale 2");
+  ASSERT_EQ(two.status, 0) << two.err;
+  const Json b = Json::parse(two.out);
+  EXPECT_NEAR(b["volume"].get<double>() / a["volume"].get<double>(), 8.0, 1e-12);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(b["principal_moments"][i].get<double>() / a["principal_moments"][i].get<double>(),
+                32.0, 1e-10);
+}
+
+TEST_F(Cli, ImportWritesTheDerivedChain) {
+  const fs::path chain = dir_ / "chain.json";
+  const Outcome r = scatter("import " + quote(kSource / "meshes/submunition-coarse.stl") +
+                            " --chain-tolerance 5e-4 --chain-out " + quote(chain));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Json g = Json::parse(slurp(chain));
+  EXPECT_EQ(g["type"], "sphere_chain");
+  EXPECT_LE(g["side_deviation"].get<double>(), 5e-4);
+  EXPECT_GT(g["spheres"].size(), 10u);
+  const Outcome finned = scatter("import " + quote(kSource / "meshes/submunition-finned.stl") +
+                                 " --chain-tolerance 5e-4");
+  EXPECT_EQ(finned.status, 2);
+  expectOneLine(finned);
+}
+
+TEST_F(Cli, ImportOfAnOpenMeshSaysSo) {
+  const Outcome r = scatter("import /usr/share/assimp/models/STL/Wuson.stl");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  EXPECT_FALSE(j["watertight"].get<bool>());
+  EXPECT_TRUE(j["mass"].is_null());
 }
 
 TEST_F(Cli, FailureInFlightExitsOneNamingBodyAndTime) {

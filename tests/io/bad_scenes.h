@@ -148,7 +148,34 @@ inline std::vector<BadScene> badScenes() {
       [](Json& s) {
         s["bodies"][0]["geometry"] = {{"type", "mesh"}, {"file", "x.stl"}, {"scale", 1}};
       },
-      "mesh geometry is not supported yet", "a");
+      "bodies[0].geometry.file", "a");
+  add(
+      "mesh_open_with_density",
+      [](Json& s) {
+        s["bodies"][0]["geometry"] = {{"type", "mesh"},
+                                      {"file", "/usr/share/assimp/models/STL/Wuson.stl"}};
+        s["bodies"][0].erase("mass");
+        s["bodies"][0].erase("inertia");
+        s["bodies"][0]["density"] = 1000;
+      },
+      "bodies[0].density", "a");
+  add(
+      "mesh_model_unknown",
+      [](Json& s) {
+        s["bodies"][0]["geometry"] = {{"type", "mesh"},
+                                      {"file", SCATTER_SOURCE_DIR "/meshes/submunition-coarse.stl"},
+                                      {"model", "voxels"}};
+      },
+      "bodies[0].geometry.model", "a");
+  add(
+      "mesh_chain_of_finned_body",
+      [](Json& s) {
+        s["bodies"][0]["geometry"] = {{"type", "mesh"},
+                                      {"file", SCATTER_SOURCE_DIR "/meshes/submunition-finned.stl"},
+                                      {"model", "chain"},
+                                      {"tolerance", 5e-4}};
+      },
+      "bodies[0].geometry.model", "a");
   add(
       "radius_zero", [](Json& s) { s["bodies"][0]["geometry"]["radius"] = 0; },
       "bodies[0].geometry.radius", "a");
