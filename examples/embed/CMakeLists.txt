@@ -1,0 +1,5 @@
+add_executable(embed_host_loop host_loop.cpp)
+target_link_libraries(embed_host_loop PRIVATE scatter::scatter)
+if(SCATTER_BUILD_TESTS)
+  add_test(NAME examples_embed_host_loop COMMAND embed_host_loop)
+endif()
