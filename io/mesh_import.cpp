@@ -49,9 +49,14 @@ ImportedMesh importMesh(const std::filesystem::path& file, double scale, const s
   if (std::filesystem::is_directory(file, ec)) throw fail("is a directory, not a mesh file");
 
   Assimp::Importer importer;
+  // ValidateDataStructure runs before the other steps and turns a loader's inconsistent output
+  // into an error: without it a 300-byte OFF file whose header claims more vertices than it
+  // has (assimp's invalid/OutOfMemory.off) leaves faces with no indices, and Triangulate's
+  // ai_assert aborts the process.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene = importer.ReadFile(
-      name, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+      name, aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (!scene || !scene->mRootNode) {
     std::string why = importer.GetErrorString();
     for (char& c : why)

@@ -120,6 +120,28 @@ TEST(MinimalEnclosingSphere, PointsOnASphereMatchBruteForce) {
   }
 }
 
+TEST(MinimalEnclosingSphere, CosphericalAndCoplanarCornersMatchBruteForce) {
+  // Mesh vertices are like this: subsets of a box's corners and of an 8-gon prism's rings,
+  // with many exactly cospherical, cocircular and coplanar quadruples (singular supports).
+  testing::Random rng(7209);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Mat3 r = rng.rotation().toRotationMatrix();
+    const Vec3 c = rng.inBox(10.0);
+    const double s = rng.uniform(0.1, 3.0);
+    std::vector<Vec3> points;
+    for (int i = 0; i < 2 + trial % 11; ++i) {
+      const int k = rng.integer(0, 7);
+      if (trial % 2 == 0) {
+        points.push_back(c + r * (s * Vec3((k & 1) ? 1.0 : -1.0, (k & 2) ? 1.0 : -1.0, (k & 4) ? 2.0 : -2.0)));
+      } else {
+        const double a = 2.0 * std::numbers::pi * k / 8.0;
+        points.push_back(c + r * (s * Vec3(std::cos(a), std::sin(a), rng.integer(0, 1) ? 1.5 : 0.0)));
+      }
+    }
+    expectSameAsBruteForce(points, "corners " + std::to_string(trial));
+  }
+}
+
 TEST(MinimalEnclosingSphere, AntipodalPairOnAKnownSphereGivesThatSphere) {
   testing::Random rng(7203);
   const Vec3 c(-4.0, 0.5, 10.0);
