@@ -13,3 +13,20 @@ add_executable(scatter_bench
 target_include_directories(scatter_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(scatter_bench PRIVATE scatter::scatter fcl benchmark::benchmark_main)
 target_compile_options(scatter_bench PRIVATE ${SCATTER_WARNINGS})
+
+# Benchmarks of issue 3 (mesh bodies): BVH kinds, the service's overhead on a mesh pair, the
+# prefilters' worth for elongated meshes, memory of 72,200 bodies sharing one mesh, and the
+# import of a 100,000-triangle STL against assimp's own read. A second binary, as it links
+# assimp for the import peer. Rerun: build/bench/scatter_mesh_bench --benchmark_repetitions=15
+#   --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
+find_package(assimp REQUIRED)
+add_executable(scatter_mesh_bench
+  poses.cpp
+  mesh_bench.cpp
+)
+target_include_directories(scatter_mesh_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(scatter_mesh_bench PRIVATE
+  SCATTER_MESH_DIR="${PROJECT_SOURCE_DIR}/meshes")
+target_link_libraries(scatter_mesh_bench PRIVATE scatter::scatter fcl assimp::assimp
+  benchmark::benchmark_main)
+target_compile_options(scatter_mesh_bench PRIVATE ${SCATTER_WARNINGS})

@@ -1,0 +1,724 @@
+// Benchmarks of issue 3 (mesh bodies), each against its peer in the same run:
+//   1. FCL's BVH kinds (OBBRSS, RSS, kIOS): collide with contacts between two fine
+//      submunition meshes on near-contact poses, and the BVH build;
+//   2. the overhead of the service on a mesh pair (findContacts on a 2-body service) against
+//      fcl::collide called directly on the same BVH with the same request;
+//   3. the prefilters' worth for elongated meshes: how many non-touching pairs of overlapping
+//      bounding spheres the orientation test rejects, and what the prefilters cost against the
+//      FCL query they save;
+//   4. memory of 72,200 bodies sharing one mesh shape (reported once, as counters);
+//   5. import of a 100,000-triangle binary STL, written at start-up into a temporary
+//      directory, against assimp's own read of the same file.
+// Every batch is built once from kSeed before any timing loop. Per-pair figures are CPU time
+// (the per_pair column); import figures are CPU time per call. See docs/performance.md.
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <benchmark/benchmark.h>
+#include <fcl/fcl.h>
+#include <malloc.h>
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bench/bench_util.h"
+#include "bench/poses.h"
+#include "core/collision_service.h"
+#include "core/mesh_body.h"
+#include "geometry/fcl_geometry.h"
+#include "geometry/orientation_test.h"
+#include "geometry/relative_distance_test.h"
+#include "io/mesh_import.h"
+
+#ifndef SCATTER_MESH_DIR
+#error "SCATTER_MESH_DIR must name the bundled meshes/ directory"
+#endif
+
+namespace scatter::bench {
+namespace {
+
+constexpr int kMeshBatch = 256;  // pairs per FCL batch (a mesh query is tens of microseconds)
+
+// ----------------------------------------------------------------------------------------
+// Bodies
+
+const char* const kMeshFiles[] = {"submunition-fine.stl", "submunition-coarse.stl",
+                                  "submunition-finned.stl"};
+const char* const kMeshNames[] = {"fine", "coarse", "finned"};
+
+const MeshBody& meshBody(int which) {
+  static const std::array<MeshBody, 3> bodies = [] {
+    std::array<MeshBody, 3> out;
+    for (int k = 0; k < 3; ++k) {
+      io::ImportedMesh imported =
+          io::importMesh(std::filesystem::path(SCATTER_MESH_DIR) / kMeshFiles[k], 1.0);
+      if (!imported.watertight()) throw std::runtime_error("bundled mesh is not closed");
+      out[k] = makeMeshBody(std::move(imported.mesh));
+    }
+    return out;
+  }();
+  return bodies[which];
+}
+const MeshBody& fineBody() { return meshBody(0); }
+
+// A BVH of FCL built here the way geometry/fcl_geometry.cpp builds it (same vertices, same
+// triangles, same calls, so the same tree): the peer of the adapter, whose models are private.
+template <class BV>
+std::shared_ptr<fcl::CollisionGeometryd> buildBvh(const TriangleMesh& mesh) {
+  auto model = std::make_shared<fcl::BVHModel<BV>>();
+  std::vector<fcl::Triangle> triangles;
+  triangles.reserve(mesh.triangles.size());
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    triangles.emplace_back(static_cast<std::size_t>(t(0)), static_cast<std::size_t>(t(1)),
+                           static_cast<std::size_t>(t(2)));
+  model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(mesh.vertices.size()));
+  model->addSubModel(mesh.vertices, triangles);
+  model->endModel();
+  model->computeLocalAABB();
+  return model;
+}
+
+std::shared_ptr<fcl::CollisionGeometryd> buildBvh(const TriangleMesh& mesh, BvhKind kind) {
+  switch (kind) {
+    case BvhKind::kObbRss: return buildBvh<fcl::OBBRSSd>(mesh);
+    case BvhKind::kRss: return buildBvh<fcl::RSSd>(mesh);
+    case BvhKind::kIos: return buildBvh<fcl::kIOSd>(mesh);
+  }
+  return nullptr;
+}
+
+const char* const kBvhNames[] = {"OBBRSS", "RSS", "kIOS"};
+
+const std::shared_ptr<fcl::CollisionGeometryd>& fineBvh(BvhKind kind) {
+  static const std::array<std::shared_ptr<fcl::CollisionGeometryd>, 3> models = {
+      buildBvh(*fineBody().shape->mesh, BvhKind::kObbRss),
+      buildBvh(*fineBody().shape->mesh, BvhKind::kRss),
+      buildBvh(*fineBody().shape->mesh, BvhKind::kIos)};
+  return models[static_cast<int>(kind)];
+}
+
+// ----------------------------------------------------------------------------------------
+// Poses of two mesh bodies. The rotation is the quaternion's own matrix, as the service forms
+// it from BodyState, so the service and its peers see bit-identical transforms.
+
+struct MeshPose {
+  Vec3 position = Vec3::Zero();  // c.g., inertial
+  Quat orientation = Quat::Identity();
+  Mat3 rotation = Mat3::Identity();
+  fcl::Transform3d transform() const {
+    fcl::Transform3d tf = fcl::Transform3d::Identity();
+    tf.linear() = rotation;
+    tf.translation() = position;
+    return tf;
+  }
+};
+struct MeshPair {
+  MeshPose a, b;
+};
+
+MeshPose randomAttitude(std::mt19937_64& rng) {
+  MeshPose p;
+  p.orientation = Quat(randomRotation(rng));
+  p.orientation.normalize();
+  p.rotation = p.orientation.toRotationMatrix();
+  return p;
+}
+
+Vec3 randomDirection(std::mt19937_64& rng) {
+  std::normal_distribution<double> gauss;
+  Vec3 d(gauss(rng), gauss(rng), gauss(rng));
+  return d / d.norm();
+}
+
+// B placed so that its bounding sphere's centre lies at `offset` from A's.
+void placeB(const Shape& shape, MeshPair& p, const Vec3& offset) {
+  const Vec3 centerA = p.a.position + p.a.rotation * shape.boundingSphere.centerBody;
+  p.b.position = centerA + offset - p.b.rotation * shape.boundingSphere.centerBody;
+}
+
+bool meshesTouch(const fcl::CollisionGeometryd* model, const MeshPair& p) {
+  const fcl::CollisionRequestd request;  // one contact, no contact data: a yes/no query
+  fcl::CollisionResultd result;
+  fcl::collide(model, p.a.transform(), model, p.b.transform(), request, result);
+  return result.isCollision();
+}
+
+bool passesPrefilters(const Shape& shape, const MeshPair& p) {
+  const Vec3 ca = p.a.position + p.a.rotation * shape.boundingSphere.centerBody;
+  const Vec3 cb = p.b.position + p.b.rotation * shape.boundingSphere.centerBody;
+  return relativeDistanceTest(ca, shape.boundingSphere.radius, cb, shape.boundingSphere.radius) &&
+         orientationTest(placeCylinder(shape.boundingCylinder, p.a.position, p.a.rotation),
+                         placeCylinder(shape.boundingCylinder, p.b.position, p.b.rotation));
+}
+
+// Random attitudes; B's bounding-sphere centre uniform in the ball where the two bounding
+// spheres overlap (the pairs that reach the orientation test).
+std::vector<MeshPair> overlappingMeshPairs(const Shape& shape, int count) {
+  std::mt19937_64 rng(kSeed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double reach = 2.0 * shape.boundingSphere.radius;
+  std::vector<MeshPair> pairs(count);
+  for (MeshPair& p : pairs) {
+    p.a = randomAttitude(rng);
+    p.b = randomAttitude(rng);
+    placeB(shape, p, reach * std::cbrt(unit(rng)) * randomDirection(rng));
+  }
+  return pairs;
+}
+
+// Near contact, as bench/poses.h's nearContactPairs for chains: along a random direction the
+// first-touch distance d0 of the two meshes (FCL, OBBRSS) is found by bisection, and B is put at
+// d0 (1 + u), u uniform in [-0.1, 0.1]; pairs that fail a prefilter are drawn again.
+// `touching`: only touching pairs (1), only near misses (0), both as they come (-1).
+std::vector<MeshPair> nearMeshPairs(int count, int touching) {
+  const Shape& shape = *fineBody().shape;
+  const fcl::CollisionGeometryd* model = fineBvh(BvhKind::kObbRss).get();
+  std::mt19937_64 rng(kSeed + 3);
+  std::uniform_real_distribution<double> offset(-0.1, 0.1);
+  const double reach = 2.0 * shape.boundingSphere.radius;
+  std::vector<MeshPair> pairs;
+  pairs.reserve(count);
+  while (static_cast<int>(pairs.size()) < count) {
+    MeshPair p;
+    p.a = randomAttitude(rng);
+    p.b = randomAttitude(rng);
+    const Vec3 direction = randomDirection(rng);
+    double lo = 0.0, hi = reach;
+    for (int i = 0; i < 30; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      placeB(shape, p, mid * direction);
+      (meshesTouch(model, p) ? lo : hi) = mid;
+    }
+    placeB(shape, p, hi * (1.0 + offset(rng)) * direction);
+    if (!passesPrefilters(shape, p)) continue;
+    if (touching >= 0 && meshesTouch(model, p) != (touching == 1)) continue;
+    pairs.push_back(p);
+  }
+  return pairs;
+}
+
+const std::vector<MeshPair>& nearBatch(int touching) {
+  static const std::array<std::vector<MeshPair>, 3> batches = {
+      nearMeshPairs(kMeshBatch, -1), nearMeshPairs(kMeshBatch, 0), nearMeshPairs(kMeshBatch, 1)};
+  return batches[touching + 1];
+}
+
+double touchFraction(const std::vector<MeshPair>& pairs) {
+  int n = 0;
+  for (const MeshPair& p : pairs) n += meshesTouch(fineBvh(BvhKind::kObbRss).get(), p) ? 1 : 0;
+  return static_cast<double>(n) / static_cast<double>(pairs.size());
+}
+
+// The request fclContact makes.
+fcl::CollisionRequestd contactRequest() {
+  return fcl::CollisionRequestd(kMaxFclContacts, /*enable_contact=*/true);
+}
+
+// ----------------------------------------------------------------------------------------
+// 1. BVH kinds: fcl::collide with contacts, fine mesh against fine mesh.
+
+// pairs: the first that many of the batch. FCL 0.7 has no oriented mesh-mesh traversal for
+// RSS: its generic path deep-copies both models, moves every vertex to the world frame and
+// refits both BVHs on every call (about 0.1 s a pair here), so RSS runs on 16 pairs, one
+// iteration, next to OBBRSS on the same 16.
+void BM_Mesh_BvhCollide(benchmark::State& state) {
+  const auto kind = static_cast<BvhKind>(state.range(0));
+  const int touching = static_cast<int>(state.range(1));
+  const std::vector<MeshPair> pairs(nearBatch(touching).begin(),
+                                    nearBatch(touching).begin() + state.range(2));
+  const fcl::CollisionGeometryd* model = fineBvh(kind).get();
+  std::vector<std::array<fcl::Transform3d, 2>> tfs;
+  for (const MeshPair& p : pairs) tfs.push_back({p.a.transform(), p.b.transform()});
+  const fcl::CollisionRequestd request = contactRequest();
+  std::size_t contacts = 0;
+  for (auto _ : state) {
+    contacts = 0;
+    for (const auto& tf : tfs) {
+      fcl::CollisionResultd result;
+      fcl::collide(model, tf[0], model, tf[1], request, result);
+      contacts += result.numContacts();
+    }
+    benchmark::DoNotOptimize(contacts);
+  }
+  state.SetLabel(kBvhNames[state.range(0)]);
+  state.counters["touching"] = touchFraction(pairs);
+  state.counters["contacts_per_pair"] = static_cast<double>(contacts) / static_cast<double>(pairs.size());
+  reportPerPair(state, static_cast<long>(pairs.size()));
+}
+BENCHMARK(BM_Mesh_BvhCollide)
+    ->ArgNames({"bvh", "mix", "pairs"})
+    ->ArgsProduct({{0, 2}, {-1, 0, 1}, {kMeshBatch}})
+    ->Args({0, -1, 16})
+    ->MinTime(0.2);
+BENCHMARK(BM_Mesh_BvhCollide)->ArgNames({"bvh", "mix", "pairs"})->Args({1, -1, 16})->Iterations(1);
+
+// BVH build of the fine mesh (24,576 triangles), as Shape::fclGeometry() builds it.
+void BM_Mesh_BvhBuild(benchmark::State& state) {
+  const auto kind = static_cast<BvhKind>(state.range(0));
+  const TriangleMesh& mesh = *fineBody().shape->mesh;
+  for (auto _ : state) {
+    FclGeometry g = FclGeometry::fromMesh(mesh, kind);
+    benchmark::DoNotOptimize(&g);
+  }
+  state.SetLabel(kBvhNames[state.range(0)]);
+  state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
+}
+BENCHMARK(BM_Mesh_BvhBuild)->ArgName("bvh")->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
+// ----------------------------------------------------------------------------------------
+// 2. Service overhead on a mesh pair that passes both prefilters.
+
+MassProperties fineMass() {
+  const MeshMassProperties& u = fineBody().unitDensity;
+  constexpr double kDensity = 2700.0;  // aluminium; any value will do
+  return makeMassProperties(kDensity * u.volume, kDensity * u.inertiaAboutCentroid);
+}
+
+std::vector<std::array<BodyState, 2>> statesOf(const std::vector<MeshPair>& pairs) {
+  std::vector<std::array<BodyState, 2>> out;
+  for (const MeshPair& p : pairs) {
+    std::array<BodyState, 2> s;
+    s[0].positionInertial = p.a.position;
+    s[0].orientation = p.a.orientation;
+    s[1].positionInertial = p.b.position;
+    s[1].orientation = p.b.orientation;
+    out.push_back(s);
+  }
+  return out;
+}
+
+// Before timing: the service must reach FCL on every pair and find what fcl::collide finds.
+bool serviceAgreesWithFcl(const CollisionService& service, const std::vector<MeshPair>& pairs) {
+  const auto states = statesOf(pairs);
+  const fcl::CollisionGeometryd* model = fineBvh(BvhKind::kObbRss).get();
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    HierarchyCounters counters;
+    const auto contacts = service.findContacts(states[k], &counters);
+    fcl::CollisionResultd result;
+    fcl::collide(model, pairs[k].a.transform(), model, pairs[k].b.transform(), contactRequest(),
+                 result);
+    if (counters.element.pairsIn != 1) return false;
+    if (contacts.size() != (result.numContacts() > 0 ? 1u : 0u)) return false;
+    if (!contacts.empty() &&
+        contacts[0].touchingElementPairs != static_cast<int>(result.numContacts()))
+      return false;
+  }
+  return true;
+}
+
+// peer: 0 = CollisionService::findContacts on a 2-body service, 1 = fclContact (the adapter
+// alone), 2 = fcl::collide on the same BVH with fclContact's request.
+void BM_Mesh_ServiceOverhead(benchmark::State& state) {
+  const int path = static_cast<int>(state.range(0));
+  const std::vector<MeshPair>& pairs = nearBatch(static_cast<int>(state.range(1)));
+  CollisionService service;
+  service.addBody(fineBody().shape, fineMass());
+  service.addBody(fineBody().shape, fineMass());
+  if (!serviceAgreesWithFcl(service, pairs)) {
+    state.SkipWithError("service and fcl::collide disagree");
+    return;
+  }
+  const auto states = statesOf(pairs);
+  const FclGeometry& geometry = fineBody().shape->fclGeometry();
+  const fcl::CollisionGeometryd* model = fineBvh(BvhKind::kObbRss).get();
+  std::vector<std::array<fcl::Transform3d, 2>> tfs;
+  std::vector<std::array<FclPose, 2>> poses;
+  for (const MeshPair& p : pairs) {
+    tfs.push_back({p.a.transform(), p.b.transform()});
+    poses.push_back({FclPose{p.a.position, p.a.rotation}, FclPose{p.b.position, p.b.rotation}});
+  }
+  const fcl::CollisionRequestd request = contactRequest();
+  std::size_t found = 0;
+  for (auto _ : state) {
+    found = 0;
+    switch (path) {
+      case 0:
+        for (const auto& s : states) found += service.findContacts(s).size();
+        break;
+      case 1:
+        for (const auto& p : poses) found += fclContact(geometry, p[0], geometry, p[1]) ? 1 : 0;
+        break;
+      default:
+        for (const auto& tf : tfs) {
+          fcl::CollisionResultd result;
+          fcl::collide(model, tf[0], model, tf[1], request, result);
+          found += result.isCollision() ? 1 : 0;
+        }
+    }
+    benchmark::DoNotOptimize(found);
+  }
+  static const char* const labels[] = {"service findContacts", "fclContact", "fcl::collide"};
+  state.SetLabel(labels[path]);
+  state.counters["touching"] = static_cast<double>(found) / static_cast<double>(pairs.size());
+  reportPerPair(state, static_cast<long>(pairs.size()));
+}
+BENCHMARK(BM_Mesh_ServiceOverhead)
+    ->ArgNames({"path", "mix"})
+    ->ArgsProduct({{0, 1, 2}, {-1, 1}})
+    ->MinTime(0.2);
+
+// ----------------------------------------------------------------------------------------
+// 3. Prefilters on pairs whose bounding spheres overlap.
+
+struct OverlapBatch {
+  std::vector<MeshPair> pairs;
+  std::vector<char> touches, passesOrientation;
+  int nonTouching = 0, rejected = 0, touchingRejected = 0;
+  std::vector<MeshPair> saved;  // the non-touching pairs the prefilters reject
+};
+
+const OverlapBatch& overlapBatch(int mesh) {
+  static std::array<std::unique_ptr<OverlapBatch>, 3> batches;
+  if (!batches[mesh]) {
+    auto b = std::make_unique<OverlapBatch>();
+    const Shape& shape = *meshBody(mesh).shape;
+    const auto model = buildBvh(*shape.mesh, BvhKind::kObbRss);
+    b->pairs = overlappingMeshPairs(shape, kBatch);
+    for (const MeshPair& p : b->pairs) {
+      const bool touch = meshesTouch(model.get(), p);
+      const bool pass = passesPrefilters(shape, p);
+      b->touches.push_back(touch);
+      b->passesOrientation.push_back(pass);
+      if (!touch) ++b->nonTouching;
+      if (!touch && !pass) {
+        ++b->rejected;
+        b->saved.push_back(p);
+      }
+      if (touch && !pass) ++b->touchingRejected;
+    }
+    batches[mesh] = std::move(b);
+  }
+  return *batches[mesh];
+}
+
+// The two prefilters per pair. placement:0 on placements made once per body (as the service
+// does, per call), placement:1 with both bodies' placement done per pair (a 2-body service).
+void BM_Mesh_Prefilters(benchmark::State& state) {
+  const int mesh = static_cast<int>(state.range(0));
+  const bool placePerPair = state.range(1) != 0;
+  const OverlapBatch& batch = overlapBatch(mesh);
+  const Shape& shape = *meshBody(mesh).shape;
+  struct Placed {
+    Vec3 center;
+    CylinderInertial cylinder;
+  };
+  auto place = [&](const MeshPose& p) {
+    return Placed{p.position + p.rotation * shape.boundingSphere.centerBody,
+                  placeCylinder(shape.boundingCylinder, p.position, p.rotation)};
+  };
+  std::vector<std::array<Placed, 2>> placed;
+  for (const MeshPair& p : batch.pairs) placed.push_back({place(p.a), place(p.b)});
+  const double r = shape.boundingSphere.radius;
+  int passed = 0;
+  for (auto _ : state) {
+    passed = 0;
+    if (placePerPair) {
+      for (const MeshPair& p : batch.pairs) {
+        const Placed a = place(p.a), b = place(p.b);
+        passed += relativeDistanceTest(a.center, r, b.center, r) &&
+                  orientationTest(a.cylinder, b.cylinder);
+      }
+    } else {
+      for (const auto& pl : placed)
+        passed += relativeDistanceTest(pl[0].center, r, pl[1].center, r) &&
+                  orientationTest(pl[0].cylinder, pl[1].cylinder);
+    }
+    benchmark::DoNotOptimize(passed);
+  }
+  state.SetLabel(kMeshNames[mesh]);
+  state.counters["pass"] = static_cast<double>(passed) / static_cast<double>(batch.pairs.size());
+  state.counters["touching"] =
+      1.0 - static_cast<double>(batch.nonTouching) / static_cast<double>(batch.pairs.size());
+  state.counters["rejected_of_nontouching"] =
+      static_cast<double>(batch.rejected) / static_cast<double>(batch.nonTouching);
+  state.counters["touching_rejected"] = batch.touchingRejected;  // must be 0
+  reportPerPair(state, static_cast<long>(batch.pairs.size()));
+}
+BENCHMARK(BM_Mesh_Prefilters)->ArgNames({"mesh", "placement"})->ArgsProduct({{0, 1, 2}, {0, 1}});
+
+// The FCL query the prefilters save: fclContact's request on the non-touching pairs they
+// reject (fine mesh, OBBRSS).
+void BM_Mesh_SavedQuery(benchmark::State& state) {
+  const OverlapBatch& batch = overlapBatch(0);
+  const fcl::CollisionGeometryd* model = fineBvh(BvhKind::kObbRss).get();
+  std::vector<std::array<fcl::Transform3d, 2>> tfs;
+  for (const MeshPair& p : batch.saved) tfs.push_back({p.a.transform(), p.b.transform()});
+  const fcl::CollisionRequestd request = contactRequest();
+  std::size_t contacts = 0;
+  for (auto _ : state) {
+    contacts = 0;
+    for (const auto& tf : tfs) {
+      fcl::CollisionResultd result;
+      fcl::collide(model, tf[0], model, tf[1], request, result);
+      contacts += result.numContacts();
+    }
+    benchmark::DoNotOptimize(contacts);
+  }
+  state.counters["contacts"] = static_cast<double>(contacts);  // 0: they do not touch
+  reportPerPair(state, static_cast<long>(tfs.size()));
+}
+BENCHMARK(BM_Mesh_SavedQuery)->MinTime(0.2);
+
+// End to end on the same overlapping-sphere pairs: findContacts of a 2-body service with the
+// orientation test on (1) or off (0). The relative-distance test is on in both.
+void BM_Mesh_ServiceOrientation(benchmark::State& state) {
+  const OverlapBatch& batch = overlapBatch(0);
+  CollisionService service;
+  service.addBody(fineBody().shape, fineMass());
+  service.addBody(fineBody().shape, fineMass());
+  HierarchySwitches on;
+  on.orientationTest = state.range(0) != 0;
+  service.setSwitches(on);
+  const auto states = statesOf(batch.pairs);
+  std::size_t found = 0;
+  for (auto _ : state) {
+    found = 0;
+    for (const auto& s : states) found += service.findContacts(s).size();
+    benchmark::DoNotOptimize(found);
+  }
+  state.counters["touching"] = static_cast<double>(found) / static_cast<double>(batch.pairs.size());
+  reportPerPair(state, static_cast<long>(batch.pairs.size()));
+}
+BENCHMARK(BM_Mesh_ServiceOrientation)->ArgName("orientation")->Arg(1)->Arg(0)->MinTime(0.2);
+
+// ----------------------------------------------------------------------------------------
+// 4. Memory: 72,200 bodies sharing one fine mesh shape. Heap in use (arena plus mmapped
+// blocks) from mallinfo2(), before and after; one iteration, one repetition.
+
+std::size_t heapInUse() {
+  const struct mallinfo2 m = mallinfo2();
+  return m.uordblks + m.hblkhd;
+}
+
+void BM_Mesh_Memory(benchmark::State& state) {
+  constexpr int kBodies = 72'200;
+  const std::filesystem::path fine = std::filesystem::path(SCATTER_MESH_DIR) / kMeshFiles[0];
+  double meshBytes = 0, bvhBytes[3] = {0, 0, 0}, serviceBytes = 0, statesBytes = 0, total = 0;
+  std::size_t triangles = 0, vertices = 0;
+  for (auto _ : state) {
+    const std::size_t h0 = heapInUse();
+    std::shared_ptr<const Shape> shape;
+    {
+      io::ImportedMesh imported = io::importMesh(fine, 1.0);
+      shape = makeMeshBody(std::move(imported.mesh)).shape;
+    }
+    const std::size_t h1 = heapInUse();
+    shape->fclGeometry();  // the BVH (OBBRSS, the default), built once for the shape
+    const std::size_t h2 = heapInUse();
+    const MassProperties mass = fineMass();
+    CollisionService service;
+    for (int i = 0; i < kBodies; ++i) service.addBody(shape, mass);
+    const std::size_t h3 = heapInUse();
+    std::vector<BodyState> states(kBodies);
+    const std::size_t h4 = heapInUse();
+    benchmark::DoNotOptimize(states.data());
+    meshBytes = static_cast<double>(h1 - h0);
+    bvhBytes[0] = static_cast<double>(h2 - h1);
+    serviceBytes = static_cast<double>(h3 - h2);
+    statesBytes = static_cast<double>(h4 - h3);
+    total = static_cast<double>(h4 - h0);
+    triangles = shape->mesh->triangles.size();
+    vertices = shape->mesh->vertices.size();
+    for (int k = 1; k < 3; ++k) {
+      const std::size_t b0 = heapInUse();
+      FclGeometry g = FclGeometry::fromMesh(*shape->mesh, static_cast<BvhKind>(k));
+      bvhBytes[k] = static_cast<double>(heapInUse() - b0);
+      benchmark::DoNotOptimize(&g);
+    }
+  }
+  state.counters["bodies"] = kBodies;
+  state.counters["mesh_shape_bytes"] = meshBytes;
+  state.counters["mesh_triangles"] = static_cast<double>(triangles);
+  state.counters["mesh_vertices"] = static_cast<double>(vertices);
+  state.counters["bvh_OBBRSS_bytes"] = bvhBytes[0];
+  state.counters["bvh_RSS_bytes"] = bvhBytes[1];
+  state.counters["bvh_kIOS_bytes"] = bvhBytes[2];
+  state.counters["service_bytes_per_body"] = serviceBytes / kBodies;
+  state.counters["states_bytes_per_body"] = statesBytes / kBodies;
+  state.counters["per_body_bytes"] = (serviceBytes + statesBytes) / kBodies;
+  state.counters["total_bytes"] = total;
+  struct ServiceBodyRecord {  // CollisionService::Body: {shared_ptr<const Shape>, MassProperties}
+    std::shared_ptr<const Shape> shape;
+    MassProperties mass;
+  };
+  state.counters["sizeof_body_record"] = sizeof(ServiceBodyRecord);
+  state.counters["sizeof_BodyState"] = sizeof(BodyState);
+  state.counters["sizeof_Shape"] = sizeof(Shape);
+}
+BENCHMARK(BM_Mesh_Memory)->Iterations(1)->Repetitions(1)->Unit(benchmark::kMillisecond);
+
+// ----------------------------------------------------------------------------------------
+// 5. Import of a 100,000-triangle binary STL.
+
+// The submunition of meshes/generator at 250 vertices around and 201 stations: a base fan
+// (250), 199 rings of quads (99,500) and a nose fan (250): 100,000 triangles, closed. As STL
+// does, every triangle carries its own copy of its three vertices (float32).
+std::string writeLargeStl() {
+  constexpr double kPi = 3.14159265358979323846;
+  constexpr double L = 0.30, R = 0.03, boattail = 0.04, baseR = 0.022, ogive = 0.09;
+  auto radius = [&](double x) {
+    if (x <= boattail) return baseR + (R - baseR) * x / boattail;
+    const double start = L - ogive;
+    if (x <= start) return R;
+    const double rho = (R * R + ogive * ogive) / (2.0 * R), u = x - start;
+    return std::max(0.0, std::sqrt(rho * rho - u * u) - (rho - R));
+  };
+  std::vector<double> xs = {0.0};
+  for (int i = 1; i <= 20; ++i) xs.push_back(boattail * i / 20);
+  for (int i = 1; i <= 80; ++i) xs.push_back(boattail + (L - ogive - boattail) * i / 80);
+  for (int i = 1; i <= 100; ++i) xs.push_back(L - ogive + ogive * std::sin(0.5 * kPi * i / 100));
+  xs.back() = L;
+  constexpr int around = 250;
+  struct P {
+    float x, y, z;
+  };
+  auto ring = [&](std::size_t i, int j) {
+    const double theta = 2.0 * kPi * (j % around) / around;
+    const double r = i + 1 == xs.size() ? 0.0 : radius(xs[i]);
+    return P{static_cast<float>(xs[i]), static_cast<float>(r * std::cos(theta)),
+             static_cast<float>(r * std::sin(theta))};
+  };
+  std::vector<std::array<P, 3>> tris;
+  const P base{0.0f, 0.0f, 0.0f};
+  for (int j = 0; j < around; ++j) tris.push_back({base, ring(0, j + 1), ring(0, j)});
+  for (std::size_t i = 0; i + 1 < xs.size(); ++i) {
+    for (int j = 0; j < around; ++j) {
+      const P a = ring(i, j), b = ring(i, j + 1);
+      if (i + 2 == xs.size()) {
+        tris.push_back({a, b, ring(i + 1, 0)});
+        continue;
+      }
+      tris.push_back({a, b, ring(i + 1, j + 1)});
+      tris.push_back({a, ring(i + 1, j + 1), ring(i + 1, j)});
+    }
+  }
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("scatter_mesh_bench." + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "submunition-100k.stl").string();
+  std::ofstream out(path, std::ios::binary);
+  char header[80] = {};
+  std::snprintf(header, sizeof header, "scatter_mesh_bench: submunition 250x201");
+  out.write(header, 80);
+  const auto count = static_cast<std::uint32_t>(tris.size());
+  out.write(reinterpret_cast<const char*>(&count), 4);
+  for (const auto& t : tris) {
+    const Vec3 a(t[0].x, t[0].y, t[0].z), b(t[1].x, t[1].y, t[1].z), c(t[2].x, t[2].y, t[2].z);
+    const Vec3 n = (b - a).cross(c - a).normalized();
+    const float normal[3] = {static_cast<float>(n.x()), static_cast<float>(n.y()),
+                             static_cast<float>(n.z())};
+    out.write(reinterpret_cast<const char*>(normal), sizeof normal);
+    out.write(reinterpret_cast<const char*>(t.data()), sizeof t);
+    const std::uint16_t attribute = 0;
+    out.write(reinterpret_cast<const char*>(&attribute), 2);
+  }
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + path);
+  return path;
+}
+
+void removeLargeStl();
+
+const std::string& largeStl() {
+  static const std::string path = [] {
+    const std::string p = writeLargeStl();
+    const io::ImportedMesh check = io::importMesh(p, 1.0);
+    if (check.mesh.triangles.size() != 100'000 || !check.watertight() || check.flipped ||
+        check.droppedDegenerateTriangles != 0)
+      throw std::runtime_error("the 100k STL is not the closed outward mesh intended");
+    return p;
+  }();
+  // Registered after `path` is built, so it runs before `path` is destroyed.
+  static const bool removeAtExit = (std::atexit(removeLargeStl), true);
+  (void)removeAtExit;
+  return path;
+}
+
+void removeLargeStl() {
+  std::error_code ec;
+  std::filesystem::remove_all(std::filesystem::path(largeStl()).parent_path(), ec);
+}
+
+// stage: 0 = io::importMesh + makeMeshBody + shape->fclGeometry() (the whole pipeline),
+// 1 = io::importMesh alone, 2 = makeMeshBody alone (on a copy of the imported mesh, copy not
+// timed), 3 = the BVH alone (FclGeometry::fromMesh, OBBRSS).
+void BM_Import_Pipeline(benchmark::State& state) {
+  const int stage = static_cast<int>(state.range(0));
+  const std::string& path = largeStl();
+  const TriangleMesh imported = io::importMesh(path, 1.0).mesh;
+  const TriangleMesh body = *makeMeshBody(imported).shape->mesh;
+  for (auto _ : state) {
+    switch (stage) {
+      case 0: {
+        MeshBody b = makeMeshBody(io::importMesh(path, 1.0).mesh);
+        benchmark::DoNotOptimize(&b.shape->fclGeometry());
+        break;
+      }
+      case 1: {
+        io::ImportedMesh m = io::importMesh(path, 1.0);
+        benchmark::DoNotOptimize(m.mesh.vertices.data());
+        break;
+      }
+      case 2: {
+        state.PauseTiming();
+        TriangleMesh copy = imported;
+        state.ResumeTiming();
+        MeshBody b = makeMeshBody(std::move(copy));
+        benchmark::DoNotOptimize(b.shape.get());
+        break;
+      }
+      default: {
+        FclGeometry g = FclGeometry::fromMesh(body);
+        benchmark::DoNotOptimize(&g);
+      }
+    }
+  }
+  static const char* const labels[] = {"importMesh+makeMeshBody+BVH", "importMesh",
+                                       "makeMeshBody", "BVH OBBRSS"};
+  state.SetLabel(labels[stage]);
+  state.counters["triangles"] = static_cast<double>(imported.triangles.size());
+}
+BENCHMARK(BM_Import_Pipeline)->ArgName("stage")->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
+// Assimp's own read of the same file: flags 0 (pp:0), and the importer's post-processing
+// (pp:1: Triangulate | JoinIdenticalVertices | SortByPType, points and lines removed).
+void BM_Import_Assimp(benchmark::State& state) {
+  const bool pp = state.range(0) != 0;
+  const std::string& path = largeStl();
+  unsigned faces = 0;
+  for (auto _ : state) {
+    Assimp::Importer importer;
+    const aiScene* scene;
+    if (pp) {
+      importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                                  aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+      scene = importer.ReadFile(
+          path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+    } else {
+      scene = importer.ReadFile(path, 0);
+    }
+    if (!scene) {
+      state.SkipWithError("assimp cannot read the file");
+      return;
+    }
+    faces = scene->mMeshes[0]->mNumFaces;
+    benchmark::DoNotOptimize(scene);
+  }
+  state.SetLabel(pp ? "ReadFile(Triangulate|JoinIdenticalVertices|SortByPType)" : "ReadFile(0)");
+  state.counters["triangles"] = faces;
+}
+BENCHMARK(BM_Import_Assimp)->ArgName("pp")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace scatter::bench
