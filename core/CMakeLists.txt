@@ -1,4 +1,5 @@
 add_library(scatter_core
+  broadphase.cpp
   collision_service.cpp
   host_integrator.cpp
   impulse.cpp

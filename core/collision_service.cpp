@@ -1,11 +1,11 @@
 #include "core/collision_service.h"
 
 #include <algorithm>
-#include <numeric>
 #include <optional>
 #include <stdexcept>
 #include <utility>
 
+#include "core/broadphase.h"
 #include "core/impulse.h"
 #include "geometry/chain_contact.h"
 #include "geometry/fcl_geometry.h"
@@ -43,30 +43,19 @@ std::optional<ElementContact> elementTest(const Shape& shapeA, const Placement& 
   return contact;
 }
 
-using PairList = std::vector<std::pair<BodyId, BodyId>>;
+using PairList = std::vector<BodyPair>;
 
-// Sweep and prune along inertial x over the bounding spheres. Output sorted by (a, b), so
-// everything after it is independent of how the sweep visited the pairs.
+// The grid broadphase (core/broadphase.h) over the bounding spheres: candidate pairs whose
+// spheres' boxes overlap, sorted by (a, b), so everything after it is independent of how the
+// grid visited the pairs.
 PairList broadphasePairs(const std::vector<Placement>& placed) {
-  const int n = static_cast<int>(placed.size());
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  auto lower = [&](int i) { return placed[i].sphereCenter.x() - placed[i].sphereRadius; };
-  std::sort(order.begin(), order.end(), [&](int i, int j) {
-    const double li = lower(i), lj = lower(j);
-    return li < lj || (li == lj && i < j);
-  });
-  PairList pairs;
-  for (int u = 0; u < n; ++u) {
-    const int i = order[u];
-    const double upper = placed[i].sphereCenter.x() + placed[i].sphereRadius;
-    for (int v = u + 1; v < n && lower(order[v]) <= upper; ++v) {
-      const int j = order[v];
-      pairs.emplace_back(std::min(i, j), std::max(i, j));
-    }
+  std::vector<Vec3> centers(placed.size());
+  std::vector<double> radii(placed.size());
+  for (std::size_t i = 0; i < placed.size(); ++i) {
+    centers[i] = placed[i].sphereCenter;
+    radii[i] = placed[i].sphereRadius;
   }
-  std::sort(pairs.begin(), pairs.end());
-  return pairs;
+  return GridBroadphase().pairs(centers, radii);
 }
 
 PairList allPairs(int n) {

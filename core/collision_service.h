@@ -25,7 +25,7 @@ namespace scatter {
 // passes every pair on and counts nothing. Switching stages off never changes the contacts
 // found (the prefilters are conservative), only the cost.
 struct HierarchySwitches {
-  bool broadphase = true;  // sweep along x of the bounding spheres; off: all N(N-1)/2 pairs
+  bool broadphase = true;  // grid over the bounding spheres (core/broadphase.h); off: all pairs
   bool relativeDistanceTest = true;
   bool orientationTest = true;
 };

@@ -128,7 +128,8 @@ TEST(CollisionService, SweepBoundReachedIsReported) {
 // A scene laid out so that each stage rejects known pairs (rods along x unless said):
 //   0 rod at the origin, 1 rod beside it overlapping by 0.01: a contact;
 //   2 rod 0.5 above 0: bounding spheres overlap, cylinders are apart (with 0 and 1);
-//   3 rod 5 m off in y: same x range (broadphase candidate), bounding spheres apart;
+//   3 rod 0.8 m off in -y and -z: the boxes of its bounding sphere and those of 0 and 1
+//        overlap (broadphase candidates), the spheres do not; 2's box is apart;
 //   4 rod at x = 10: the broadphase drops it;
 //   5, 6 rods side by side 0.198 apart, shifted half a sphere spacing: cylinders overlap,
 //        no sphere pair touches;
@@ -138,7 +139,7 @@ TEST(CollisionService, StageCountersCountPairsInAndPassed) {
   const auto rod = rodShape();
   const MassProperties m = testing::solidSphereMass(1.0, 0.3);
   std::vector<BodyState> states = {at(Vec3(0, 0, 0)),     at(Vec3(0, 0.19, 0)),  at(Vec3(0, 0, 0.5)),
-                                   at(Vec3(0, 5, 0)),     at(Vec3(10, 0, 0)),    at(Vec3(2.05, 0.198, 0)),
+                                   at(Vec3(0, -0.8, -0.8)),     at(Vec3(10, 0, 0)),    at(Vec3(2.05, 0.198, 0)),
                                    at(Vec3(2, 0, 0)),     at(Vec3(20, 0, 0)),    at(Vec3(20.3, 0, 0))};
   for (int i = 0; i < 7; ++i) service.addBody(rod, m);
   service.addBody(sphereShape(0.2), m);
@@ -146,8 +147,8 @@ TEST(CollisionService, StageCountersCountPairsInAndPassed) {
   HierarchyCounters c;
   const std::vector<Contact> contacts = service.findContacts(states, &c);
   EXPECT_EQ(c.broadphase.pairsIn, 36u);
-  EXPECT_EQ(c.broadphase.pairsPassed, 8u);  // pairs of {0,1,2,3}, (5,6), (7,8)
-  EXPECT_EQ(c.relativeDistance.pairsIn, 8u);
+  EXPECT_EQ(c.broadphase.pairsPassed, 7u);  // pairs of {0,1,2}, (0,3), (1,3), (5,6), (7,8)
+  EXPECT_EQ(c.relativeDistance.pairsIn, 7u);
   EXPECT_EQ(c.relativeDistance.pairsPassed, 5u);  // (0,1), (0,2), (1,2), (5,6), (7,8)
   EXPECT_EQ(c.orientation.pairsIn, 4u);           // not (7,8)
   EXPECT_EQ(c.orientation.pairsPassed, 2u);       // (0,1), (5,6)

@@ -1,0 +1,215 @@
+// The grid broadphase (core/broadphase.h) against brute force: over random scenes (uniform and
+// clustered, mixed radii, one huge body, far from the origin) its candidates hold every pair
+// whose bounding spheres overlap and every pair whose boxes overlap, and nothing else, once
+// each, sorted; degenerate scenes (N = 0, 1, all in one cell, points, NaN); and the service's
+// contacts are the same bits with the broadphase on and off.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+#include "core/broadphase.h"
+#include "core/collision_service.h"
+#include "geometry/relative_distance_test.h"
+#include "tests/core/test_bodies.h"
+
+namespace scatter {
+namespace {
+
+using testing::Random;
+
+struct Scene {
+  std::vector<Vec3> centers;
+  std::vector<double> radii;
+};
+
+bool boxesOverlapExact(const Scene& s, int a, int b) {
+  const double reach = s.radii[a] + s.radii[b];
+  return (s.centers[a] - s.centers[b]).cwiseAbs().maxCoeff() <= reach;
+}
+
+// Checks the grid against brute force: sorted, a < b, no duplicates, every sphere-overlapping
+// and box-overlapping pair present, nothing beyond the box test with its slack.
+void checkAgainstBruteForce(const Scene& s, const char* what) {
+  SCOPED_TRACE(what);
+  GridBroadphase grid;
+  const std::vector<BodyPair> got = grid.pairs(s.centers, s.radii);
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    ASSERT_LT(got[k].first, got[k].second);
+    if (k > 0) ASSERT_LT(got[k - 1], got[k]) << "unsorted or duplicated at " << k;
+  }
+  const int n = static_cast<int>(s.centers.size());
+  std::vector<char> isCandidate;
+  std::size_t k = 0;
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) {
+      const bool found = k < got.size() && got[k] == BodyPair{a, b};
+      if (found) ++k;
+      const bool spheres = relativeDistanceTest(s.centers[a], s.radii[a], s.centers[b], s.radii[b]);
+      if (spheres || boxesOverlapExact(s, a, b)) {
+        ASSERT_TRUE(found) << "missed (" << a << ", " << b << ")";
+      }
+      if (found) {
+        const double reach = (s.radii[a] + s.radii[b]) * (1.0 + 2.0 * kBoxSlack);
+        ASSERT_LE((s.centers[a] - s.centers[b]).cwiseAbs().maxCoeff(), reach);
+      }
+    }
+  EXPECT_EQ(k, got.size());
+  // A second call on the same object gives the same answer (scratch buffers are reset).
+  EXPECT_EQ(grid.pairs(s.centers, s.radii), got);
+}
+
+Scene randomScene(Random& rng, int n, double box, double rLo, double rHi, const Vec3& offset,
+                  bool clustered) {
+  Scene s;
+  std::vector<Vec3> clusterCentres;
+  for (int c = 0; c < 5; ++c) clusterCentres.push_back(rng.inBox(box));
+  for (int i = 0; i < n; ++i) {
+    const Vec3 local = clustered ? Vec3(clusterCentres[i % 5] + rng.inBall(0.05 * box))
+                                 : rng.inBox(box);
+    s.centers.push_back(offset + local);
+    s.radii.push_back(std::exp(rng.uniform(std::log(rLo), std::log(rHi))));
+  }
+  return s;
+}
+
+TEST(GridBroadphase, MatchesBruteForceOnRandomScenes) {
+  Random rng(5001);
+  const Vec3 far(1e7, -1e7, 3e6);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = rng.integer(2, 400);
+    const bool clustered = trial % 2 == 1;
+    const Vec3 offset = trial % 3 == 2 ? far : Vec3::Zero();
+    // Equal radii, a mild spread (x3) and a wide one (x1000: many large bodies).
+    const double spread = trial % 4 == 0 ? 1.0 : (trial % 4 == 1 ? 3.0 : 1000.0);
+    Scene s = randomScene(rng, n, 2.0, 0.05, 0.05 * spread, offset, clustered);
+    checkAgainstBruteForce(s, "random");
+  }
+}
+
+// Both cell stores: a packed scene takes the dense array, a sparse or far-flung one the hash
+// table; both against brute force.
+TEST(GridBroadphase, DenseAndHashedCellsBothMatchBruteForce) {
+  Random rng(5004);
+  for (int trial = 0; trial < 20; ++trial) {
+    const bool packed = trial % 2 == 0;
+    Scene s = randomScene(rng, 1500, packed ? 0.9 : 20.0, 0.04, 0.06,
+                          trial % 4 < 2 ? Vec3::Zero() : Vec3(-1e7, 1e7, 1e7), false);
+    BroadphaseStats stats;
+    GridBroadphase().pairs(s.centers, s.radii, &stats);
+    EXPECT_EQ(stats.dense, packed);
+    checkAgainstBruteForce(s, packed ? "dense" : "hashed");
+  }
+}
+
+TEST(GridBroadphase, OneHugeBodyAmongSmallOnes) {
+  Random rng(5002);
+  Scene s = randomScene(rng, 500, 5.0, 0.02, 0.03, Vec3::Zero(), false);
+  s.radii[137] = 3.0;
+  BroadphaseStats stats;
+  GridBroadphase().pairs(s.centers, s.radii, &stats);
+  EXPECT_EQ(stats.largeBodies, 1);
+  EXPECT_LT(stats.cellSize, 0.07);  // cells sized for the small bodies, not the huge one
+  checkAgainstBruteForce(s, "huge");
+}
+
+TEST(GridBroadphase, TouchingPairsAtTheLastBitFarFromOrigin) {
+  // Equal spheres touching exactly along each axis, 10^7 m out, and on cell boundaries.
+  Scene s;
+  const Vec3 base(1e7, 1e7, -1e7);
+  for (int i = 0; i < 20; ++i) {
+    s.centers.push_back(base + Vec3(0.25 * i, 0.0, 0.0));
+    s.radii.push_back(0.125);
+    s.centers.push_back(base + Vec3(0.0, 0.25 * (i + 1), 0.5));
+    s.radii.push_back(0.125);
+  }
+  checkAgainstBruteForce(s, "touching");
+  const std::vector<BodyPair> got = GridBroadphase().pairs(s.centers, s.radii);
+  EXPECT_GE(got.size(), 19u + 19u);
+}
+
+TEST(GridBroadphase, DegenerateScenes) {
+  GridBroadphase grid;
+  EXPECT_TRUE(grid.pairs({}, {}).empty());
+  const std::vector<Vec3> one = {Vec3(1, 2, 3)};
+  const std::vector<double> oneR = {0.5};
+  EXPECT_TRUE(grid.pairs(one, oneR).empty());
+
+  // All bodies in one place (one cell): every pair.
+  Scene same;
+  for (int i = 0; i < 50; ++i) {
+    same.centers.push_back(Vec3(4, 4, 4));
+    same.radii.push_back(0.1);
+  }
+  EXPECT_EQ(grid.pairs(same.centers, same.radii).size(), 50u * 49u / 2u);
+  checkAgainstBruteForce(same, "one cell");
+
+  // Points (radius 0): only coincident ones pair.
+  Scene points;
+  for (int i = 0; i < 10; ++i) {
+    points.centers.push_back(Vec3(i % 3, 0, 0));
+    points.radii.push_back(0.0);
+  }
+  checkAgainstBruteForce(points, "points");
+
+  // A NaN centre and a NaN radius pair with nothing; an infinite radius meets everything.
+  Scene bad = {{Vec3(0, 0, 0), Vec3(0.1, 0, 0), Vec3(std::nan(""), 0, 0), Vec3(0.2, 0, 0),
+                Vec3(9, 9, 9)},
+               {0.1, 0.1, 0.1, std::nan(""), std::numeric_limits<double>::infinity()}};
+  const std::vector<BodyPair> got = grid.pairs(bad.centers, bad.radii);
+  const std::vector<BodyPair> expected = {{0, 1}, {0, 4}, {1, 4}};
+  EXPECT_EQ(got, expected);
+}
+
+// The service with the broadphase on and off: the same contacts, bit for bit, over scenes of
+// random rods and spheres (some far from the origin).
+bool sameBits(const double* a, const double* b, int n) {
+  return std::memcmp(a, b, n * sizeof(double)) == 0;
+}
+
+TEST(GridBroadphase, ServiceContactsIdenticalWithBroadphaseOnAndOff) {
+  Random rng(5003);
+  std::vector<ChainSphere> rodSpheres;
+  for (int k = -4; k <= 4; ++k) rodSpheres.push_back({0.1 * k, 0.1});
+  const auto rod = makeChainShape(makeSphereChain(rodSpheres));
+  const auto ball = makeChainShape(makeSingleSphere(0.15));
+  const auto big = makeChainShape(makeSingleSphere(2.0));
+  for (int trial = 0; trial < 12; ++trial) {
+    CollisionService on, off;
+    off.setSwitches({false, true, true});
+    const int n = 150;
+    const Vec3 offset = trial % 2 ? Vec3(1e7, 2e6, -1e7) : Vec3::Zero();
+    std::vector<BodyState> states;
+    for (int i = 0; i < n; ++i) {
+      const auto& shape = i == 7 ? big : (i % 3 ? rod : ball);
+      const MassProperties m = testing::randomMass(rng);
+      on.addBody(shape, m);
+      off.addBody(shape, m);
+      BodyState st = testing::randomState(rng, 2.5);
+      st.positionInertial += offset;
+      states.push_back(st);
+    }
+    HierarchyCounters cOn, cOff;
+    const std::vector<Contact> a = on.findContacts(states, &cOn);
+    const std::vector<Contact> b = off.findContacts(states, &cOff);
+    EXPECT_GT(a.size(), 0u);
+    EXPECT_EQ(cOn.broadphase.pairsIn, static_cast<std::uint64_t>(n) * (n - 1) / 2);
+    EXPECT_EQ(cOn.relativeDistance.pairsPassed, cOff.relativeDistance.pairsPassed);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      EXPECT_EQ(a[k].bodyA, b[k].bodyA);
+      EXPECT_EQ(a[k].bodyB, b[k].bodyB);
+      EXPECT_EQ(a[k].touchingElementPairs, b[k].touchingElementPairs);
+      EXPECT_TRUE(sameBits(a[k].pointInertial.data(), b[k].pointInertial.data(), 3));
+      EXPECT_TRUE(sameBits(a[k].normalInertial.data(), b[k].normalInertial.data(), 3));
+      EXPECT_TRUE(sameBits(&a[k].depth, &b[k].depth, 1));
+      EXPECT_TRUE(sameBits(a[k].armA.data(), b[k].armA.data(), 3));
+      EXPECT_TRUE(sameBits(a[k].armB.data(), b[k].armB.data(), 3));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace scatter
