@@ -30,3 +30,16 @@ target_compile_definitions(scatter_mesh_bench PRIVATE
 target_link_libraries(scatter_mesh_bench PRIVATE scatter::scatter fcl assimp::assimp
   benchmark::benchmark_main)
 target_compile_options(scatter_mesh_bench PRIVATE ${SCATTER_WARNINGS})
+
+# Benchmarks of issue 5 (first step): the grid broadphase + relative distance test against
+# FCL's DynamicAABBTree managers on N = 10^3, 10^4, 72,200 spheres, ~0.5 touching neighbours.
+# Rerun: build/bench/scatter_broadphase_bench --benchmark_repetitions=5
+#   --benchmark_report_aggregates_only=true
+add_executable(scatter_broadphase_bench
+  poses.cpp
+  broadphase_bench.cpp
+)
+target_include_directories(scatter_broadphase_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(scatter_broadphase_bench PRIVATE scatter::scatter fcl
+  benchmark::benchmark_main)
+target_compile_options(scatter_broadphase_bench PRIVATE ${SCATTER_WARNINGS})
