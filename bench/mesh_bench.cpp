@@ -17,6 +17,7 @@
 #include <benchmark/benchmark.h>
 #include <fcl/fcl.h>
 #include <malloc.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <array>
@@ -26,6 +27,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -719,6 +721,194 @@ void BM_Import_Assimp(benchmark::State& state) {
   state.counters["triangles"] = faces;
 }
 BENCHMARK(BM_Import_Assimp)->ArgName("pp")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// ----------------------------------------------------------------------------------------
+// Paired runs: on this shared 2-core VM the load moves by 20% between benchmarks, more than the
+// differences measured above. Here every iteration times each path once on the same batch
+// (thread CPU time), in an order that rotates from one iteration to the next, so the paths
+// share the load; the ratio counters are the totals divided, and the medians of those over
+// repetitions are the figures docs/performance.md gives.
+
+double threadSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Runs paths[(k + i) % n] for i = 0..n-1 in iteration k, adding each one's time to seconds[].
+template <std::size_t N>
+void runPaired(benchmark::State& state, const std::array<std::function<std::size_t()>, N>& paths,
+               std::array<double, N>& seconds) {
+  seconds.fill(0.0);
+  std::size_t k = 0, sink = 0;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < N; ++i) {
+      const std::size_t which = (k + i) % N;
+      const double t0 = threadSeconds();
+      sink += paths[which]();
+      seconds[which] += threadSeconds() - t0;
+    }
+    ++k;
+  }
+  benchmark::DoNotOptimize(sink);
+}
+
+std::size_t collideBatch(const fcl::CollisionGeometryd* model,
+                         const std::vector<std::array<fcl::Transform3d, 2>>& tfs) {
+  const fcl::CollisionRequestd request = contactRequest();
+  std::size_t contacts = 0;
+  for (const auto& tf : tfs) {
+    fcl::CollisionResultd result;
+    fcl::collide(model, tf[0], model, tf[1], request, result);
+    contacts += result.numContacts();
+  }
+  return contacts;
+}
+
+std::vector<std::array<fcl::Transform3d, 2>> transformsOf(const std::vector<MeshPair>& pairs) {
+  std::vector<std::array<fcl::Transform3d, 2>> tfs;
+  for (const MeshPair& p : pairs) tfs.push_back({p.a.transform(), p.b.transform()});
+  return tfs;
+}
+
+// 1. kIOS against OBBRSS on the same near-contact batch.
+void BM_Paired_BvhKinds(benchmark::State& state) {
+  const std::vector<MeshPair>& pairs = nearBatch(static_cast<int>(state.range(0)));
+  const auto tfs = transformsOf(pairs);
+  const fcl::CollisionGeometryd* obbrss = fineBvh(BvhKind::kObbRss).get();
+  const fcl::CollisionGeometryd* kios = fineBvh(BvhKind::kIos).get();
+  std::array<double, 2> seconds{};
+  runPaired<2>(state, {[&] { return collideBatch(obbrss, tfs); },
+                       [&] { return collideBatch(kios, tfs); }},
+               seconds);
+  const double calls = static_cast<double>(state.iterations()) * static_cast<double>(tfs.size());
+  state.counters["OBBRSS_us"] = 1e6 * seconds[0] / calls;
+  state.counters["kIOS_us"] = 1e6 * seconds[1] / calls;
+  state.counters["kIOS_over_OBBRSS"] = seconds[1] / seconds[0];
+}
+BENCHMARK(BM_Paired_BvhKinds)->ArgName("mix")->Arg(-1)->Arg(0)->Arg(1)->MinTime(0.5);
+
+// 2. The service and the adapter against fcl::collide.
+void BM_Paired_ServiceOverhead(benchmark::State& state) {
+  const std::vector<MeshPair>& pairs = nearBatch(static_cast<int>(state.range(0)));
+  CollisionService service;
+  service.addBody(fineBody().shape, fineMass());
+  service.addBody(fineBody().shape, fineMass());
+  if (!serviceAgreesWithFcl(service, pairs)) {
+    state.SkipWithError("service and fcl::collide disagree");
+    return;
+  }
+  const auto states = statesOf(pairs);
+  const auto tfs = transformsOf(pairs);
+  const FclGeometry& geometry = fineBody().shape->fclGeometry();
+  std::vector<std::array<FclPose, 2>> poses;
+  for (const MeshPair& p : pairs)
+    poses.push_back({FclPose{p.a.position, p.a.rotation}, FclPose{p.b.position, p.b.rotation}});
+  const fcl::CollisionGeometryd* model = fineBvh(BvhKind::kObbRss).get();
+  std::array<double, 3> seconds{};
+  runPaired<3>(state,
+               {[&] {
+                  std::size_t n = 0;
+                  for (const auto& s : states) n += service.findContacts(s).size();
+                  return n;
+                },
+                [&] {
+                  std::size_t n = 0;
+                  for (const auto& p : poses) n += fclContact(geometry, p[0], geometry, p[1]) ? 1 : 0;
+                  return n;
+                },
+                [&] { return collideBatch(model, tfs); }},
+               seconds);
+  const double calls = static_cast<double>(state.iterations()) * static_cast<double>(tfs.size());
+  state.counters["service_us"] = 1e6 * seconds[0] / calls;
+  state.counters["fclContact_us"] = 1e6 * seconds[1] / calls;
+  state.counters["collide_us"] = 1e6 * seconds[2] / calls;
+  state.counters["service_over_collide"] = seconds[0] / seconds[2];
+  state.counters["fclContact_over_collide"] = seconds[1] / seconds[2];
+}
+BENCHMARK(BM_Paired_ServiceOverhead)->ArgName("mix")->Arg(-1)->Arg(1)->MinTime(0.5);
+
+// 3. The prefilters on every overlapping-sphere pair (placements made once per body, as the
+// service does) against the FCL queries on the pairs they reject. The prefilter batch is run
+// 16 times per timing so that the clock's own cost stays out of it.
+void BM_Paired_PrefilterWorth(benchmark::State& state) {
+  const OverlapBatch& batch = overlapBatch(0);
+  const Shape& shape = *fineBody().shape;
+  struct Placed {
+    Vec3 center;
+    CylinderInertial cylinder;
+  };
+  auto place = [&](const MeshPose& p) {
+    return Placed{p.position + p.rotation * shape.boundingSphere.centerBody,
+                  placeCylinder(shape.boundingCylinder, p.position, p.rotation)};
+  };
+  std::vector<std::array<Placed, 2>> placed;
+  for (const MeshPair& p : batch.pairs) placed.push_back({place(p.a), place(p.b)});
+  const double r = shape.boundingSphere.radius;
+  const auto saved = transformsOf(batch.saved);
+  const fcl::CollisionGeometryd* model = fineBvh(BvhKind::kObbRss).get();
+  constexpr int kPrefilterRepeats = 16;
+  std::array<double, 2> seconds{};
+  runPaired<2>(state,
+               {[&] {
+                  std::size_t passed = 0;
+                  for (int rep = 0; rep < kPrefilterRepeats; ++rep) {
+                    for (const auto& pl : placed)
+                      passed += relativeDistanceTest(pl[0].center, r, pl[1].center, r) &&
+                                orientationTest(pl[0].cylinder, pl[1].cylinder);
+                    benchmark::ClobberMemory();
+                  }
+                  return passed;
+                },
+                [&] { return collideBatch(model, saved); }},
+               seconds);
+  const double prefilterPerPair = seconds[0] / (static_cast<double>(state.iterations()) *
+                                                kPrefilterRepeats * static_cast<double>(placed.size()));
+  const double queryPerPair =
+      seconds[1] / (static_cast<double>(state.iterations()) * static_cast<double>(saved.size()));
+  state.counters["prefilter_ns"] = 1e9 * prefilterPerPair;
+  state.counters["saved_query_ns"] = 1e9 * queryPerPair;
+  state.counters["prefilter_over_query"] = prefilterPerPair / queryPerPair;
+  // Over the whole batch: every pair pays the prefilters, the rejected ones save a query.
+  state.counters["batch_cost_over_saving"] =
+      prefilterPerPair * static_cast<double>(placed.size()) /
+      (queryPerPair * static_cast<double>(saved.size()));
+}
+BENCHMARK(BM_Paired_PrefilterWorth)->MinTime(0.5);
+
+// 5. The import pipeline against assimp's own read, flags 0 and the importer's flags.
+void BM_Paired_Import(benchmark::State& state) {
+  const std::string& path = largeStl();
+  auto readWith = [&](bool pp) -> std::size_t {
+    Assimp::Importer importer;
+    const aiScene* scene;
+    if (pp) {
+      importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                                  aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+      scene = importer.ReadFile(
+          path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+    } else {
+      scene = importer.ReadFile(path, 0);
+    }
+    return scene ? scene->mMeshes[0]->mNumFaces : 0;
+  };
+  std::array<double, 3> seconds{};
+  runPaired<3>(state,
+               {[&]() -> std::size_t {
+                  MeshBody b = makeMeshBody(io::importMesh(path, 1.0).mesh);
+                  benchmark::DoNotOptimize(&b.shape->fclGeometry());
+                  return b.shape->mesh->triangles.size();
+                },
+                [&] { return readWith(false); }, [&] { return readWith(true); }},
+               seconds);
+  const double n = static_cast<double>(state.iterations());
+  state.counters["pipeline_ms"] = 1e3 * seconds[0] / n;
+  state.counters["read0_ms"] = 1e3 * seconds[1] / n;
+  state.counters["read_pp_ms"] = 1e3 * seconds[2] / n;
+  state.counters["pipeline_over_read0"] = seconds[0] / seconds[1];
+  state.counters["pipeline_over_read_pp"] = seconds[0] / seconds[2];
+}
+BENCHMARK(BM_Paired_Import)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 }  // namespace
 }  // namespace scatter::bench
