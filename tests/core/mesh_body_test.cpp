@@ -21,6 +21,7 @@
 #include <string>
 #include <thread>
 
+#include "tests/geometry/test_meshes.h"
 #include "core/collision_service.h"
 #include "core/mesh_body.h"
 #include "geometry/mesh_profile.h"
@@ -32,28 +33,7 @@ namespace {
 
 using testing::Random;
 
-// Binary STL, vertices joined (kept here so the core tests do not need io/).
-TriangleMesh readBinaryStl(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.size() < 84) throw std::runtime_error("cannot read " + path);
-  std::uint32_t count;
-  std::memcpy(&count, bytes.data() + 80, 4);
-  if (bytes.size() < 84 + 50ull * count) throw std::runtime_error("short STL " + path);
-  TriangleMesh m;
-  for (std::uint32_t t = 0; t < count; ++t) {
-    const char* p = bytes.data() + 84 + 50ull * t + 12;
-    const int base = static_cast<int>(m.vertices.size());
-    for (int k = 0; k < 3; ++k) {
-      float xyz[3];
-      std::memcpy(xyz, p + 12 * k, 12);
-      m.vertices.emplace_back(xyz[0], xyz[1], xyz[2]);
-    }
-    m.triangles.emplace_back(base, base + 1, base + 2);
-  }
-  joinIdenticalVertices(m);
-  return m;
-}
+using testing::readBinaryStl;
 
 const TriangleMesh& bundled(const std::string& name) {
   static std::map<std::string, TriangleMesh> cache;

@@ -12,6 +12,7 @@
 #include <numbers>
 #include <string>
 
+#include "tests/geometry/test_meshes.h"
 #include "geometry/mesh_profile.h"
 #include "geometry/mesh_topology.h"
 #include "tests/geometry/test_random.h"
@@ -62,28 +63,7 @@ TriangleMesh loft(const std::vector<Ring>& rings, int n, double phase = 0.0) {
   return m;
 }
 
-// Binary STL, vertices joined (the bundled meshes; io/ is not needed for these checks).
-TriangleMesh readBinaryStl(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.size() < 84) throw std::runtime_error("cannot read " + path);
-  std::uint32_t count;
-  std::memcpy(&count, bytes.data() + 80, 4);
-  if (bytes.size() < 84 + 50ull * count) throw std::runtime_error("short STL " + path);
-  TriangleMesh m;
-  for (std::uint32_t t = 0; t < count; ++t) {
-    const char* p = bytes.data() + 84 + 50ull * t + 12;
-    const int base = static_cast<int>(m.vertices.size());
-    for (int k = 0; k < 3; ++k) {
-      float xyz[3];
-      std::memcpy(xyz, p + 12 * k, 12);
-      m.vertices.emplace_back(xyz[0], xyz[1], xyz[2]);
-    }
-    m.triangles.emplace_back(base, base + 1, base + 2);
-  }
-  joinIdenticalVertices(m);
-  return m;
-}
+using testing::readBinaryStl;
 
 std::string bundled(const std::string& name) { return std::string(SCATTER_SOURCE_DIR) + "/meshes/" + name; }
 

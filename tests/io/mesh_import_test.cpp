@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/geometry/test_meshes.h"
 #include "geometry/mesh_topology.h"
 #include "io/mesh_import.h"
 #include "io/scene.h"
@@ -73,26 +74,7 @@ std::string asciiStl(const TriangleMesh& m) {
   return s + "endsolid test\n";
 }
 
-// An independent reading of a binary STL (float triples, joined bit for bit).
-TriangleMesh readBinaryStl(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::uint32_t count = 0;
-  std::memcpy(&count, bytes.data() + 80, 4);
-  TriangleMesh m;
-  for (std::uint32_t t = 0; t < count; ++t) {
-    const char* p = bytes.data() + 84 + 50ull * t + 12;
-    const int base = static_cast<int>(m.vertices.size());
-    for (int k = 0; k < 3; ++k) {
-      float xyz[3];
-      std::memcpy(xyz, p + 12 * k, 12);
-      m.vertices.emplace_back(xyz[0], xyz[1], xyz[2]);
-    }
-    m.triangles.emplace_back(base, base + 1, base + 2);
-  }
-  joinIdenticalVertices(m);
-  return m;
-}
+TriangleMesh readBinaryStl(const fs::path& path) { return testing::readBinaryStl(path.string()); }
 
 bool hasNote(const ImportedMesh& m, const std::string& word) {
   for (const std::string& n : m.notes)
