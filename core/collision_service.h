@@ -67,6 +67,8 @@ class CollisionService {
 
   // Registers a body; ids are 0, 1, 2, ... in registration order and index the state spans.
   BodyId addBody(std::shared_ptr<const Shape> shape, const MassProperties& mass);
+  // Room for `count` bodies, so a large scene holds exactly what it registers.
+  void reserveBodies(int count) { bodies_.reserve(static_cast<std::size_t>(count)); }
   int bodyCount() const { return static_cast<int>(bodies_.size()); }
   const Shape& shape(BodyId id) const { return *bodies_[id].shape; }
   const MassProperties& massProperties(BodyId id) const { return bodies_[id].mass; }

@@ -55,8 +55,7 @@ ImportedMesh importMesh(const std::filesystem::path& file, double scale, const s
   // ai_assert aborts the process.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene = importer.ReadFile(
-      name, aiProcess_ValidateDataStructure | aiProcess_Triangulate |
-                aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+      name, aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_SortByPType);
   if (!scene || !scene->mRootNode) {
     std::string why = importer.GetErrorString();
     for (char& c : why)

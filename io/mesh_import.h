@@ -3,7 +3,10 @@
 //
 // Pipeline: assimp reads and triangulates; every node's meshes are placed by the node's
 // accumulated transform (nested nodes and several meshes per node each keep their own vertex
-// offsets); points and lines are dropped; vertices equal to the bit are joined across meshes;
+// offsets); points and lines are dropped; vertices equal to the bit are joined across meshes
+// (our own exact join, not assimp's JoinIdenticalVertices step: that one merges within an
+// epsilon, which can weld distinct vertices, and it was 98% of assimp's read time on a
+// 100,000-triangle STL, docs/performance.md);
 // degenerate triangles are dropped and counted; then the checks: no triangles, non-finite
 // coordinates, zero volume (error), inverted orientation (flipped, and said), open
 // (non-watertight, reported: the caller decides, since mass properties need a closed mesh).

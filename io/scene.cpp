@@ -690,6 +690,7 @@ Scene readScene(const std::filesystem::path& file) {
 }
 
 void registerBodies(const Scene& scene, CollisionService& service) {
+  service.reserveBodies(service.bodyCount() + static_cast<int>(scene.bodies.size()));
   for (const SceneBody& b : scene.bodies) service.addBody(b.shape, b.mass);
 }
 
