@@ -45,3 +45,23 @@ if(SCATTER_BUILD_BENCH)
     message(STATUS "Google Benchmark not found: bench/ not built")
   endif()
 endif()
+
+# Installable package, so a host 6DOF code can find_package(scatter) and link scatter::scatter.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set_target_properties(scatter_all PROPERTIES EXPORT_NAME scatter)
+foreach(lib scatter_geometry scatter_core scatter_io)
+  target_include_directories(${lib} INTERFACE $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/scatter>)
+endforeach()
+install(TARGETS scatter_geometry scatter_core scatter_io scatter_all EXPORT scatterTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY geometry core io DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/scatter
+        FILES_MATCHING PATTERN "*.h")
+install(EXPORT scatterTargets NAMESPACE scatter:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scatter)
+configure_package_config_file(cmake/scatterConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/scatterConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scatter)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/scatterConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/scatterConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/scatterConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/scatter)

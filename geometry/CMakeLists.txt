@@ -11,6 +11,6 @@ add_library(scatter_geometry
   sphere_chain.cpp
   triangle_mesh.cpp
 )
-target_include_directories(scatter_geometry PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(scatter_geometry PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(scatter_geometry PUBLIC Eigen3::Eigen PRIVATE fcl)
 target_compile_options(scatter_geometry PRIVATE ${SCATTER_WARNINGS})
