@@ -155,19 +155,23 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   totals_ += report.counters;
   if (report.contacts.empty()) return report;
 
-  // Attitudes do not change during the impulses: one b per body involved.
-  std::vector<Mat3> dcm(bodies_.size());
-  for (const Contact& c : report.contacts) {
-    dcm[c.bodyA] = rotationBodyToInertial(states[c.bodyA]).transpose();
-    dcm[c.bodyB] = rotationBodyToInertial(states[c.bodyB]).transpose();
+  // Attitudes do not change during the impulses: b of both bodies once per contact (sized by
+  // the contacts, not by the scene: a step of 10^5 bodies with a few contacts allocates a few).
+  struct ContactFrames {
+    Mat3 a, b;
+  };
+  std::vector<ContactFrames> dcm(report.contacts.size());
+  for (std::size_t k = 0; k < report.contacts.size(); ++k) {
+    dcm[k].a = rotationBodyToInertial(states[report.contacts[k].bodyA]).transpose();
+    dcm[k].b = rotationBodyToInertial(states[report.contacts[k].bodyB]).transpose();
   }
   for (int sweep = 0; sweep < settings_.maxSweeps; ++sweep) {
     bool anyApplied = false;
     for (std::size_t k = 0; k < report.contacts.size(); ++k) {
       const Contact& c = report.contacts[k];
       const ContactImpulse r = resolveContactAtArms(
-          states[c.bodyA], bodies_[c.bodyA].mass, dcm[c.bodyA], states[c.bodyB],
-          bodies_[c.bodyB].mass, dcm[c.bodyB], c.armA, c.armB, c.normalInertial,
+          states[c.bodyA], bodies_[c.bodyA].mass, dcm[k].a, states[c.bodyB],
+          bodies_[c.bodyB].mass, dcm[k].b, c.armA, c.armB, c.normalInertial,
           settings_.restitution);
       if (!r.applied) continue;
       anyApplied = true;
@@ -178,10 +182,11 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
     if (!anyApplied) return report;
   }
   // The bound was reached: say whether something still approaches.
-  for (const Contact& c : report.contacts) {
+  for (std::size_t k = 0; k < report.contacts.size(); ++k) {
+    const Contact& c = report.contacts[k];
     BodyState a = states[c.bodyA], b = states[c.bodyB];
-    if (resolveContactAtArms(a, bodies_[c.bodyA].mass, dcm[c.bodyA], b, bodies_[c.bodyB].mass,
-                             dcm[c.bodyB], c.armA, c.armB, c.normalInertial, settings_.restitution)
+    if (resolveContactAtArms(a, bodies_[c.bodyA].mass, dcm[k].a, b, bodies_[c.bodyB].mass,
+                             dcm[k].b, c.armA, c.armB, c.normalInertial, settings_.restitution)
             .applied) {
       report.sweepLimitReached = true;
       break;
