@@ -1,47 +1,18 @@
 #include "core/collision_service.h"
 
 #include <algorithm>
-#include <optional>
 #include <stdexcept>
 #include <utility>
 
 #include "core/broadphase.h"
+#include "core/element_test.h"
 #include "core/impulse.h"
-#include "geometry/chain_contact.h"
-#include "geometry/fcl_geometry.h"
+#include "core/placement.h"
 #include "geometry/orientation_test.h"
 #include "geometry/relative_distance_test.h"
 
 namespace scatter {
 namespace {
-
-// Everything the hierarchy needs of one body at its current pose, computed once per call.
-struct Placement {
-  Mat3 rotation;  // b^T
-  Vec3 sphereCenter;
-  double sphereRadius;
-  CylinderInertial cylinder;
-  Vec3 elementOrigin;  // the chain's origin (chain shapes) or the c.g. (meshes), inertial
-  Vec3 chainAxis;
-};
-
-// The element test (model.md section 1, stage 3): sphere pairs for two chains, FCL for meshes
-// and mixed pairs.
-std::optional<ElementContact> elementTest(const Shape& shapeA, const Placement& a,
-                                          const BodyState& stateA, const Shape& shapeB,
-                                          const Placement& b, const BodyState& stateB) {
-  if (shapeA.model == ElementModel::kSphereChain && shapeB.model == ElementModel::kSphereChain)
-    return chainContact({&shapeA.chain, a.elementOrigin, a.chainAxis},
-                        {&shapeB.chain, b.elementOrigin, b.chainAxis});
-  auto fclPose = [](const Shape& shape, const Placement& p, const BodyState& state) {
-    if (shape.model == ElementModel::kMesh) return FclPose{state.positionInertial, p.rotation};
-    return FclPose{p.elementOrigin, p.rotation * shape.chainFrameBody};
-  };
-  auto contact = fclContact(shapeA.fclGeometry(), fclPose(shapeA, a, stateA),
-                            shapeB.fclGeometry(), fclPose(shapeB, b, stateB));
-  if (contact) contact->pointFromB = contact->point - b.elementOrigin;
-  return contact;
-}
 
 using PairList = std::vector<BodyPair>;
 
@@ -99,18 +70,7 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
   const HierarchySwitches& on = settings_.switches;
 
   std::vector<Placement> placed(n);
-  for (int i = 0; i < n; ++i) {
-    const Shape& shape = *bodies_[i].shape;
-    Placement& p = placed[i];
-    p.rotation = rotationBodyToInertial(states[i]);
-    p.sphereCenter = states[i].positionInertial + p.rotation * shape.boundingSphere.centerBody;
-    p.sphereRadius = shape.boundingSphere.radius;
-    p.cylinder = placeCylinder(shape.boundingCylinder, states[i].positionInertial, p.rotation);
-    p.elementOrigin = shape.model == ElementModel::kMesh
-                          ? states[i].positionInertial
-                          : Vec3(states[i].positionInertial + p.rotation * shape.chainOriginBody);
-    p.chainAxis = p.rotation * shape.chainFrameBody.col(0);  // n_axis = b^T e_x [3]
-  }
+  for (int i = 0; i < n; ++i) placed[i] = placeBody(*bodies_[i].shape, states[i]);
 
   HierarchyCounters counters;
   const PairList pairs = on.broadphase ? broadphasePairs(placed) : allPairs(n);

@@ -1,0 +1,18 @@
+// Stage 3 of the decision hierarchy (model.md section 1): the real geometry of a pair that
+// passed both prefilters. One place decides which element model answers which pair.
+#pragma once
+
+#include <optional>
+
+#include "core/placement.h"
+#include "geometry/chain_contact.h"
+
+namespace scatter {
+
+// Sphere pairs [8]-[11] for two chains; FCL for meshes and mixed pairs. The contact's
+// pointFromB is relative to B's element origin (Placement::elementOrigin).
+std::optional<ElementContact> elementTest(const Shape& shapeA, const Placement& a,
+                                          const BodyState& stateA, const Shape& shapeB,
+                                          const Placement& b, const BodyState& stateB);
+
+}  // namespace scatter
