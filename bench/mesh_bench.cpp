@@ -647,6 +647,11 @@ const std::string& largeStl() {
   return path;
 }
 
+const TriangleMesh& largeMesh() {
+  static const TriangleMesh mesh = *makeMeshBody(io::importMesh(largeStl(), 1.0).mesh).shape->mesh;
+  return mesh;
+}
+
 void removeLargeStl() {
   std::error_code ec;
   std::filesystem::remove_all(std::filesystem::path(largeStl()).parent_path(), ec);
@@ -875,6 +880,75 @@ void BM_Paired_PrefilterWorth(benchmark::State& state) {
       (queryPerPair * static_cast<double>(saved.size()));
 }
 BENCHMARK(BM_Paired_PrefilterWorth)->MinTime(0.5);
+
+// 1. The OBBRSS build with FCL's fitter against the fused one (geometry/fcl_geometry.cpp),
+// on the fine mesh (mesh:0, 24,576 triangles) and on the 100,000-triangle STL (mesh:1).
+const TriangleMesh& largeMesh();
+
+void BM_Paired_BvhFit(benchmark::State& state) {
+  const TriangleMesh& mesh = state.range(0) == 0 ? *fineBody().shape->mesh : largeMesh();
+  std::array<double, 2> seconds{};
+  auto build = [&](BvhFit fit) -> std::size_t {
+    FclGeometry g = FclGeometry::fromMesh(mesh, BvhKind::kObbRss, fit);
+    benchmark::DoNotOptimize(&g);
+    return 1;
+  };
+  runPaired<2>(state, {[&] { return build(BvhFit::kFcl); }, [&] { return build(BvhFit::kFused); }},
+               seconds);
+  const double n = static_cast<double>(state.iterations());
+  state.counters["fcl_fit_ms"] = 1e3 * seconds[0] / n;
+  state.counters["fused_ms"] = 1e3 * seconds[1] / n;
+  state.counters["fused_over_fcl"] = seconds[1] / seconds[0];
+  state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
+}
+BENCHMARK(BM_Paired_BvhFit)->ArgName("mesh")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+// 1. Collide cost on the trees of the two fitters, same near-contact batch; before timing,
+// every pair must give the same contacts from both (the trees are the same to the bit).
+void BM_Paired_BvhFitCollide(benchmark::State& state) {
+  const std::vector<MeshPair>& pairs = nearBatch(static_cast<int>(state.range(0)));
+  const auto tfs = transformsOf(pairs);
+  const TriangleMesh& mesh = *fineBody().shape->mesh;
+  const FclGeometry fused = FclGeometry::fromMesh(mesh, BvhKind::kObbRss, BvhFit::kFused);
+  const FclGeometry reference = FclGeometry::fromMesh(mesh, BvhKind::kObbRss, BvhFit::kFcl);
+  if (!sameBvh(fused, reference)) {
+    state.SkipWithError("the fused fitter's tree differs from FCL's");
+    return;
+  }
+  for (const MeshPair& p : pairs) {
+    const FclPose a{p.a.position, p.a.rotation}, b{p.b.position, p.b.rotation};
+    const auto c1 = fclContact(fused, a, fused, b), c2 = fclContact(reference, a, reference, b);
+    if (c1.has_value() != c2.has_value() ||
+        (c1 && (c1->touchingPairs != c2->touchingPairs || c1->point != c2->point ||
+                c1->normal != c2->normal || c1->depth != c2->depth))) {
+      state.SkipWithError("contacts differ between the two trees");
+      return;
+    }
+  }
+  std::array<double, 2> seconds{};
+  std::size_t n = 0;
+  runPaired<2>(state,
+               {[&] {
+                  n = 0;
+                  for (const MeshPair& p : pairs)
+                    n += fclContact(reference, {p.a.position, p.a.rotation}, reference,
+                                    {p.b.position, p.b.rotation}) ? 1 : 0;
+                  return n;
+                },
+                [&] {
+                  n = 0;
+                  for (const MeshPair& p : pairs)
+                    n += fclContact(fused, {p.a.position, p.a.rotation}, fused,
+                                    {p.b.position, p.b.rotation}) ? 1 : 0;
+                  return n;
+                }},
+               seconds);
+  const double calls = static_cast<double>(state.iterations()) * static_cast<double>(tfs.size());
+  state.counters["fcl_fit_us"] = 1e6 * seconds[0] / calls;
+  state.counters["fused_us"] = 1e6 * seconds[1] / calls;
+  state.counters["fused_over_fcl"] = seconds[1] / seconds[0];
+}
+BENCHMARK(BM_Paired_BvhFitCollide)->ArgName("mix")->Arg(-1)->Arg(1)->MinTime(0.5);
 
 // 5. The import pipeline against assimp's own read, flags 0 and the importer's flags.
 void BM_Paired_Import(benchmark::State& state) {

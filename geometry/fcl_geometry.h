@@ -11,6 +11,7 @@
 // deepest contact's normal if they cancel), the depth the largest.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -22,13 +23,21 @@ namespace scatter {
 
 enum class BvhKind { kObbRss, kRss, kIos };
 
+// How an OBBRSS tree's bounding volumes are fitted. kFused (the default): one pass per node
+// that gives FCL's bounding volumes to the bit, so FCL's tree, at a fraction of the build
+// time (geometry/fcl_geometry.cpp, docs/performance.md "Mesh bodies", 5). kFcl: FCL's own
+// fitter and splitter, the reference the fused one is tested and measured against. The other
+// kinds always use FCL's.
+enum class BvhFit { kFused, kFcl };
+
 inline constexpr int kMaxFclContacts = 64;
 
 // An immutable FCL collision geometry in body axes: a BVH of a mesh, or a sphere chain as a
 // set of FCL spheres. Shared between identical bodies; copying copies a pointer.
 class FclGeometry {
  public:
-  static FclGeometry fromMesh(const TriangleMesh& meshBody, BvhKind kind = BvhKind::kObbRss);
+  static FclGeometry fromMesh(const TriangleMesh& meshBody, BvhKind kind = BvhKind::kObbRss,
+                              BvhFit fit = BvhFit::kFused);
   static FclGeometry fromChain(const SphereChain& chain);
   struct Impl;
   const Impl& impl() const { return *impl_; }
@@ -55,5 +64,22 @@ struct FclSeparation {
 };
 FclSeparation fclDistance(const FclGeometry& a, const FclPose& poseA, const FclGeometry& b,
                           const FclPose& poseB);
+
+// Checks of a mesh geometry's tree, for tests and benchmarks (O(N log N) in the triangles).
+struct BvhAudit {
+  int nodes = 0;
+  int leaves = 0;
+  // Over every node and every vertex of every triangle below it: how far the vertex lies
+  // outside the node's OBB (the largest excess over the three half extents) and outside its
+  // RSS (distance to the rectangle less the radius); <= 0 means inside. Body axes, metres.
+  double worstObbExcess = -std::numeric_limits<double>::infinity();
+  double worstRssExcess = -std::numeric_limits<double>::infinity();
+};
+// Throws std::invalid_argument for a geometry that is not one OBBRSS mesh.
+BvhAudit auditBvh(const FclGeometry& mesh);
+
+// Whether two OBBRSS mesh geometries have the same tree: node for node, the same children,
+// triangles and bounding volumes to the bit.
+bool sameBvh(const FclGeometry& a, const FclGeometry& b);
 
 }  // namespace scatter

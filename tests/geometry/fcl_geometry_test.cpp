@@ -14,12 +14,15 @@
 #include <cmath>
 #include <iostream>
 #include <optional>
+#include <string>
 #include <tuple>
 #include <utility>
 
 #include "geometry/chain_contact.h"
 #include "geometry/fcl_geometry.h"
+#include "geometry/mesh_topology.h"
 #include "geometry/sphere_chain.h"
+#include "tests/geometry/test_meshes.h"
 #include "tests/geometry/test_random.h"
 
 namespace scatter {
@@ -399,6 +402,113 @@ TEST(FclGeometry, EveryBvhKindGivesTheSameContact) {
     }
     EXPECT_LE((first->normal - pb.rotation.col(2)).norm(), 1e-12) << trial;
   }
+}
+
+// ----------------------------------------------------------------------------------------
+// The fused OBBRSS fitter (BvhFit::kFused) against FCL's own (BvhFit::kFcl).
+
+TriangleMesh bundledMesh(const std::string& name) {
+  TriangleMesh m = testing::readBinaryStl(std::string(SCATTER_SOURCE_DIR) + "/meshes/" + name);
+  joinIdenticalVertices(m);
+  return m;
+}
+
+double meshSize(const TriangleMesh& m) {
+  Vec3 lo = m.vertices.front(), hi = lo;
+  for (const Vec3& v : m.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  return (hi - lo).norm();
+}
+
+// The same tree node for node, every vertex inside every node's OBB and RSS (to round-off of
+// the size, a few ulps of the coordinates), and every collision the same to the bit.
+void expectFusedIsFcl(const TriangleMesh& mesh, const std::string& what) {
+  const FclGeometry fused = FclGeometry::fromMesh(mesh, BvhKind::kObbRss, BvhFit::kFused);
+  const FclGeometry reference = FclGeometry::fromMesh(mesh, BvhKind::kObbRss, BvhFit::kFcl);
+  EXPECT_TRUE(sameBvh(fused, reference)) << what;
+  const BvhAudit audit = auditBvh(fused);
+  EXPECT_EQ(audit.nodes, 2 * static_cast<int>(mesh.triangles.size()) - 1) << what;
+  EXPECT_EQ(audit.leaves, static_cast<int>(mesh.triangles.size())) << what;
+  const double tol = 1e-12 * meshSize(mesh);
+  EXPECT_LE(audit.worstObbExcess, tol) << what;
+  EXPECT_LE(audit.worstRssExcess, tol) << what;
+  std::cout << "[ bvh ] " << what << ": " << audit.nodes << " nodes, vertices outside by at most "
+            << audit.worstObbExcess << " m (OBB), " << audit.worstRssExcess << " m (RSS)\n";
+
+  testing::Random rng(4021);
+  const double reach = 0.5 * meshSize(mesh);
+  int touching = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const FclPose pa{rng.inBox(0.1 * reach), rng.rotation().toRotationMatrix()};
+    const FclPose pb{pa.position + rng.inBall(0.4 * reach), rng.rotation().toRotationMatrix()};
+    const auto c1 = fclContact(fused, pa, fused, pb);
+    const auto c2 = fclContact(reference, pa, reference, pb);
+    ASSERT_EQ(c1.has_value(), c2.has_value()) << what << " " << trial;
+    if (!c1) continue;
+    ++touching;
+    EXPECT_EQ(c1->touchingPairs, c2->touchingPairs) << what << " " << trial;
+    EXPECT_EQ(c1->point, c2->point) << what << " " << trial;
+    EXPECT_EQ(c1->normal, c2->normal) << what << " " << trial;
+    EXPECT_EQ(c1->depth, c2->depth) << what << " " << trial;
+  }
+  EXPECT_GE(touching, 10) << what;  // the poses do test contacts
+}
+
+TEST(FusedBvhFit, BundledMeshesGiveFclsTreeToTheBit) {
+  for (const char* name : {"submunition-fine.stl", "submunition-coarse.stl", "submunition-finned.stl"})
+    expectFusedIsFcl(bundledMesh(name), name);
+}
+
+TEST(FusedBvhFit, BoxAndRandomSoupGiveFclsTreeToTheBit) {
+  expectFusedIsFcl(box(1.0), "box");
+  // Degenerate and unstructured on purpose: random triangles in a ball, some repeated exactly
+  // (equal centroids: FCL's split puts them all on one side and halves the range instead).
+  testing::Random rng(77);
+  TriangleMesh soup;
+  for (int i = 0; i < 300; ++i) {
+    const int base = static_cast<int>(soup.vertices.size());
+    for (int k = 0; k < 3; ++k) soup.vertices.push_back(rng.inBall(1.0));
+    soup.triangles.emplace_back(base, base + 1, base + 2);
+    if (i % 10 == 0) soup.triangles.emplace_back(base, base + 1, base + 2);
+  }
+  expectFusedIsFcl(soup, "random soup");
+}
+
+TEST(FusedBvhFit, FlatAndSingleTriangleMeshes) {
+  // Coplanar triangles (a zero eigenvalue, two equal ones for the square grid) and one
+  // triangle: the tree and its bounding volumes are still FCL's and still enclose.
+  TriangleMesh grid;
+  for (int i = 0; i <= 8; ++i)
+    for (int j = 0; j <= 8; ++j) grid.vertices.emplace_back(0.1 * i, 0.1 * j, 0.0);
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j) {
+      const int v = 9 * i + j;
+      grid.triangles.emplace_back(v, v + 9, v + 1);
+      grid.triangles.emplace_back(v + 1, v + 9, v + 10);
+    }
+  const FclGeometry fused = FclGeometry::fromMesh(grid);
+  EXPECT_TRUE(sameBvh(fused, FclGeometry::fromMesh(grid, BvhKind::kObbRss, BvhFit::kFcl)));
+  const BvhAudit flat = auditBvh(fused);
+  EXPECT_LE(flat.worstObbExcess, 1e-15);
+  EXPECT_LE(flat.worstRssExcess, 1e-15);
+
+  TriangleMesh one;
+  one.vertices = {Vec3(0.0, 0.0, 0.0), Vec3(1.0, 0.0, 0.0), Vec3(0.0, 2.0, 0.5)};
+  one.triangles.emplace_back(0, 1, 2);
+  const FclGeometry single = FclGeometry::fromMesh(one);
+  EXPECT_TRUE(sameBvh(single, FclGeometry::fromMesh(one, BvhKind::kObbRss, BvhFit::kFcl)));
+  const BvhAudit audit = auditBvh(single);
+  EXPECT_EQ(audit.nodes, 1);
+  EXPECT_LE(audit.worstObbExcess, 1e-15);
+  EXPECT_LE(audit.worstRssExcess, 1e-15);
+}
+
+TEST(FusedBvhFit, SameBvhTellsTreesApart) {
+  // The check itself must be able to fail: a moved vertex changes the bounding volumes.
+  TriangleMesh moved = box(1.0);
+  moved.vertices[7].x() += 1e-9;
+  EXPECT_FALSE(sameBvh(FclGeometry::fromMesh(box(1.0)), FclGeometry::fromMesh(moved)));
+  EXPECT_THROW(auditBvh(FclGeometry::fromMesh(box(1.0), BvhKind::kIos)), std::invalid_argument);
+  EXPECT_THROW(auditBvh(FclGeometry::fromChain(makeSingleSphere(0.2))), std::invalid_argument);
 }
 
 }  // namespace
