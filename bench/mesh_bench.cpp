@@ -698,34 +698,46 @@ void BM_Import_Pipeline(benchmark::State& state) {
 }
 BENCHMARK(BM_Import_Pipeline)->ArgName("stage")->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
-// Assimp's own read of the same file: flags 0 (pp:0), and the importer's post-processing
-// (pp:1: Triangulate | JoinIdenticalVertices | SortByPType, points and lines removed).
+// Assimp's own read of the same file, with the post-processing flags of kAssimpReads[pp]:
+// 0 none; 1 the usual importer's (Triangulate | JoinIdenticalVertices | SortByPType, points
+// and lines removed), the peer quoted before; 2 what io/mesh_import.cpp asks for; 3 and 4 its
+// steps one at a time.
+struct AssimpRead {
+  unsigned flags;
+  const char* label;
+};
+const AssimpRead kAssimpReads[] = {
+    {0, "ReadFile(0)"},
+    {aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType,
+     "ReadFile(Triangulate|JoinIdenticalVertices|SortByPType)"},
+    {io::kAssimpImportFlags, "ReadFile(io::kAssimpImportFlags)"},
+    {aiProcess_ValidateDataStructure, "ReadFile(ValidateDataStructure)"},
+    {aiProcess_Triangulate | aiProcess_SortByPType, "ReadFile(Triangulate|SortByPType)"},
+};
+
+std::size_t readWithAssimp(const std::string& path, unsigned flags) {
+  Assimp::Importer importer;
+  if (flags & aiProcess_SortByPType)
+    importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const aiScene* scene = importer.ReadFile(path, flags);
+  return scene ? scene->mMeshes[0]->mNumFaces : 0;
+}
+
 void BM_Import_Assimp(benchmark::State& state) {
-  const bool pp = state.range(0) != 0;
+  const AssimpRead& read = kAssimpReads[state.range(0)];
   const std::string& path = largeStl();
-  unsigned faces = 0;
+  std::size_t faces = 0;
   for (auto _ : state) {
-    Assimp::Importer importer;
-    const aiScene* scene;
-    if (pp) {
-      importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
-                                  aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-      scene = importer.ReadFile(
-          path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
-    } else {
-      scene = importer.ReadFile(path, 0);
-    }
-    if (!scene) {
+    faces = readWithAssimp(path, read.flags);
+    if (faces == 0) {
       state.SkipWithError("assimp cannot read the file");
       return;
     }
-    faces = scene->mMeshes[0]->mNumFaces;
-    benchmark::DoNotOptimize(scene);
   }
-  state.SetLabel(pp ? "ReadFile(Triangulate|JoinIdenticalVertices|SortByPType)" : "ReadFile(0)");
-  state.counters["triangles"] = faces;
+  state.SetLabel(read.label);
+  state.counters["triangles"] = static_cast<double>(faces);
 }
-BENCHMARK(BM_Import_Assimp)->ArgName("pp")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Import_Assimp)->ArgName("pp")->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 
 // ----------------------------------------------------------------------------------------
 // Paired runs: on this shared 2-core VM the load moves by 20% between benchmarks, more than the
@@ -950,37 +962,42 @@ void BM_Paired_BvhFitCollide(benchmark::State& state) {
 }
 BENCHMARK(BM_Paired_BvhFitCollide)->ArgName("mix")->Arg(-1)->Arg(1)->MinTime(0.5);
 
-// 5. The import pipeline against assimp's own read, flags 0 and the importer's flags.
+// 5. The import pipeline against assimp's own read, flags 0 and the usual importer's flags,
+// with its stages in the same iterations: the whole pipeline; without the BVH (what a scene
+// pays until a pair first reaches FCL); io::importMesh alone; the BVH alone; assimp's read
+// with io::importMesh's own flags.
 void BM_Paired_Import(benchmark::State& state) {
   const std::string& path = largeStl();
-  auto readWith = [&](bool pp) -> std::size_t {
-    Assimp::Importer importer;
-    const aiScene* scene;
-    if (pp) {
-      importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
-                                  aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-      scene = importer.ReadFile(
-          path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
-    } else {
-      scene = importer.ReadFile(path, 0);
-    }
-    return scene ? scene->mMeshes[0]->mNumFaces : 0;
-  };
-  std::array<double, 3> seconds{};
-  runPaired<3>(state,
+  const TriangleMesh& body = largeMesh();
+  std::array<double, 7> seconds{};
+  runPaired<7>(state,
                {[&]() -> std::size_t {
                   MeshBody b = makeMeshBody(io::importMesh(path, 1.0).mesh);
                   benchmark::DoNotOptimize(&b.shape->fclGeometry());
                   return b.shape->mesh->triangles.size();
                 },
-                [&] { return readWith(false); }, [&] { return readWith(true); }},
+                [&]() -> std::size_t {
+                  MeshBody b = makeMeshBody(io::importMesh(path, 1.0).mesh);
+                  return b.shape->mesh->triangles.size();
+                },
+                [&]() -> std::size_t { return io::importMesh(path, 1.0).mesh.triangles.size(); },
+                [&]() -> std::size_t {
+                  FclGeometry g = FclGeometry::fromMesh(body);
+                  benchmark::DoNotOptimize(&g);
+                  return 1;
+                },
+                [&] { return readWithAssimp(path, kAssimpReads[0].flags); },
+                [&] { return readWithAssimp(path, kAssimpReads[1].flags); },
+                [&] { return readWithAssimp(path, kAssimpReads[2].flags); }},
                seconds);
   const double n = static_cast<double>(state.iterations());
-  state.counters["pipeline_ms"] = 1e3 * seconds[0] / n;
-  state.counters["read0_ms"] = 1e3 * seconds[1] / n;
-  state.counters["read_pp_ms"] = 1e3 * seconds[2] / n;
-  state.counters["pipeline_over_read0"] = seconds[0] / seconds[1];
-  state.counters["pipeline_over_read_pp"] = seconds[0] / seconds[2];
+  const char* const names[] = {"pipeline_ms", "no_bvh_ms", "importMesh_ms", "bvh_ms",
+                               "read0_ms",    "read_pp_ms", "read_ours_ms"};
+  for (std::size_t k = 0; k < seconds.size(); ++k) state.counters[names[k]] = 1e3 * seconds[k] / n;
+  state.counters["pipeline_over_read0"] = seconds[0] / seconds[4];
+  state.counters["pipeline_over_read_pp"] = seconds[0] / seconds[5];
+  state.counters["no_bvh_over_read0"] = seconds[1] / seconds[4];
+  state.counters["no_bvh_over_read_pp"] = seconds[1] / seconds[5];
 }
 BENCHMARK(BM_Paired_Import)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 

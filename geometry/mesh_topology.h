@@ -2,6 +2,9 @@
 // (watertight: every edge shared by exactly two triangles that run it in opposite directions).
 #pragma once
 
+#include <cstddef>
+#include <vector>
+
 #include "geometry/triangle_mesh.h"
 
 namespace scatter {
@@ -10,9 +13,27 @@ namespace scatter {
 // the squared longest edge); returns how many were dropped.
 int dropDegenerateTriangles(TriangleMesh& mesh);
 
-// Merges vertices that are equal to the bit (what assimp's JoinIdenticalVertices leaves split
-// across sub-meshes), re-indexing the triangles; returns how many were merged.
+// Merges vertices whose coordinates are exactly equal (==: equal to the bit, except that -0
+// and +0 are one), re-indexing the triangles; returns how many were merged. The survivors are
+// the first occurrences, in input order. Coordinates must be finite.
 int joinIdenticalVertices(TriangleMesh& mesh);
+
+// The join of joinIdenticalVertices one vertex at a time, for a reader that joins as it reads
+// (io/mesh_import.cpp: the unjoined vertices of a triangle soup are never stored). add()
+// returns the index of v among the distinct vertices so far, first occurrences in order.
+class VertexJoiner {
+ public:
+  explicit VertexJoiner(std::size_t expectedDistinct = 0);
+  int add(const Vec3& v);
+  const std::vector<Vec3>& vertices() const { return unique_; }
+  std::vector<Vec3> takeVertices();
+
+ private:
+  void grow();
+  std::vector<int> table_;  // open addressing: an index into unique_, or -1
+  std::size_t mask_ = 0;
+  std::vector<Vec3> unique_;
+};
 
 struct MeshTopology {
   int boundaryEdges = 0;      // used by one triangle only

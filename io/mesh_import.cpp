@@ -5,38 +5,69 @@
 #include <assimp/scene.h>
 
 #include <cmath>
+#include <functional>
 #include <system_error>
+#include <vector>
 
 #include "io/scene.h"
 
 namespace scatter::io {
+
+const unsigned kAssimpImportFlags =
+    aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_SortByPType;
+
 namespace {
 
-void collectNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent,
-                 ImportedMesh& out) {
-  const aiMatrix4x4 transform = parent * node.mTransformation;
-  for (unsigned m = 0; m < node.mNumMeshes; ++m) {
-    const aiMesh& mesh = *scene.mMeshes[node.mMeshes[m]];
-    // Offsets are taken per mesh instance: a mesh used by two nodes is placed twice.
-    const int offset = static_cast<int>(out.mesh.vertices.size());
-    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
-      const aiVector3D p = transform * mesh.mVertices[v];
-      out.mesh.vertices.emplace_back(p.x, p.y, p.z);
-    }
-    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
-      const aiFace& face = mesh.mFaces[f];
-      if (face.mNumIndices != 3) {
-        ++out.droppedNonTriangles;
-        continue;
+// Gathering, scaling and joining in one pass: each node's meshes are placed by the node's
+// accumulated transform, every vertex is checked finite, scaled and joined as it is read
+// (VertexJoiner: exactly equal coordinates, after scaling, as joinIdenticalVertices would join
+// them), so the unjoined vertices (300,000 for a 100,000-triangle STL, which stores three per
+// triangle) are never stored.
+struct Collector {
+  const aiScene& scene;
+  double scale;
+  ImportedMesh& out;
+  VertexJoiner& joiner;
+  std::size_t vertexCount = 0;  // before joining
+  std::vector<int> local;       // this mesh's vertex indices to joined indices
+  const std::function<InputError(const std::string&)>& fail;
+
+  void node(const aiNode& n, const aiMatrix4x4& parent) {
+    const aiMatrix4x4 transform = parent * n.mTransformation;
+    // Skipping the identity is exact: 1 x + 0 y + 0 z + 0 is x for finite x, and a
+    // non-finite coordinate is an error either way.
+    const bool identity = transform.IsIdentity();
+    for (unsigned m = 0; m < n.mNumMeshes; ++m) {
+      // A mesh used by two nodes is placed twice, each with its own transform.
+      const aiMesh& mesh = *scene.mMeshes[n.mMeshes[m]];
+      local.resize(mesh.mNumVertices);
+      for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+        const aiVector3D p = identity ? mesh.mVertices[v] : transform * mesh.mVertices[v];
+        const Vec3 position(p.x, p.y, p.z);
+        if (!position.allFinite()) throw fail("has a non-finite vertex coordinate");
+        const Vec3 scaled = position * scale;
+        if (!scaled.allFinite()) throw fail("has a vertex coordinate that overflows once scaled");
+        local[v] = joiner.add(scaled);
       }
-      out.mesh.triangles.emplace_back(offset + static_cast<int>(face.mIndices[0]),
-                                      offset + static_cast<int>(face.mIndices[1]),
-                                      offset + static_cast<int>(face.mIndices[2]));
+      vertexCount += mesh.mNumVertices;
+      for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+        const aiFace& face = mesh.mFaces[f];
+        if (face.mNumIndices != 3) {
+          ++out.droppedNonTriangles;
+          continue;
+        }
+        // ValidateDataStructure has checked the indices; this keeps a loader's bad index an
+        // error, not a read out of bounds, should that step ever be dropped.
+        for (int k = 0; k < 3; ++k)
+          if (face.mIndices[k] >= mesh.mNumVertices) throw fail("has a face with a vertex index out of range");
+        out.mesh.triangles.emplace_back(local[face.mIndices[0]], local[face.mIndices[1]],
+                                        local[face.mIndices[2]]);
+      }
+      ++out.sourceMeshes;
     }
-    ++out.sourceMeshes;
+    for (unsigned c = 0; c < n.mNumChildren; ++c) node(*n.mChildren[c], transform);
   }
-  for (unsigned c = 0; c < node.mNumChildren; ++c) collectNode(scene, *node.mChildren[c], transform, out);
-}
+};
 
 }  // namespace
 
@@ -54,8 +85,7 @@ ImportedMesh importMesh(const std::filesystem::path& file, double scale, const s
   // has (assimp's invalid/OutOfMemory.off) leaves faces with no indices, and Triangulate's
   // ai_assert aborts the process.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(
-      name, aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_SortByPType);
+  const aiScene* scene = importer.ReadFile(name, kAssimpImportFlags);
   if (!scene || !scene->mRootNode) {
     std::string why = importer.GetErrorString();
     for (char& c : why)
@@ -69,14 +99,17 @@ ImportedMesh importMesh(const std::filesystem::path& file, double scale, const s
   if (triangles > kMaxImportTriangles)
     throw fail("has " + std::to_string(triangles) + " faces, more than the limit of " +
                std::to_string(kMaxImportTriangles));
-  collectNode(*scene, *scene->mRootNode, aiMatrix4x4(), out);
-
-  for (Vec3& v : out.mesh.vertices) {
-    if (!v.allFinite()) throw fail("has a non-finite vertex coordinate");
-    v *= scale;
-  }
+  std::size_t vertices = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) vertices += scene->mMeshes[m]->mNumVertices;
+  // Sized for a triangle soup (STL: each vertex about six times over); it grows if need be.
+  VertexJoiner joiner(vertices / 4);
+  out.mesh.triangles.reserve(triangles);
+  const std::function<InputError(const std::string&)> failWith = fail;
+  Collector collector{*scene, scale, out, joiner, 0, {}, failWith};
+  collector.node(*scene->mRootNode, aiMatrix4x4());
+  out.joinedVertices = static_cast<int>(collector.vertexCount - joiner.vertices().size());
+  out.mesh.vertices = joiner.takeVertices();
   if (out.mesh.triangles.empty()) throw fail("has no triangles");
-  out.joinedVertices = joinIdenticalVertices(out.mesh);
   out.droppedDegenerateTriangles = dropDegenerateTriangles(out.mesh);
   if (out.mesh.triangles.empty()) throw fail("has no triangles that are not degenerate");
   if (out.droppedNonTriangles > 0)

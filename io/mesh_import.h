@@ -22,6 +22,9 @@
 
 namespace scatter::io {
 
+// The post-processing importMesh asks of assimp (io/mesh_import.cpp says why each step).
+extern const unsigned kAssimpImportFlags;
+
 // Bounds on what an import may hold, so a hostile file cannot exhaust memory.
 inline constexpr std::size_t kMaxImportTriangles = 20'000'000;
 

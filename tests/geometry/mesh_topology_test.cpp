@@ -4,8 +4,13 @@
 // slivers kept; vertices equal to the bit are joined, one ulp apart are not.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <random>
+#include <tuple>
+#include <utility>
 
 #include "geometry/mesh_topology.h"
 
@@ -172,6 +177,90 @@ TEST(FlipOrientation, NegatesTheVolumeAndStaysWatertight) {
   flipOrientation(m);
   EXPECT_NEAR(signedVolume(m), 1.0, 1e-15);
   EXPECT_EQ(m.triangles, box(0.5).triangles);
+}
+
+// The join and the edge count as they were written first, with std::map: the references the
+// hashed join and the bucketed count must agree with exactly.
+int referenceJoin(TriangleMesh& mesh) {
+  std::map<std::tuple<double, double, double>, int> index;
+  std::vector<int> remap(mesh.vertices.size());
+  std::vector<Vec3> unique;
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Vec3& v = mesh.vertices[i];
+    const auto [it, inserted] = index.emplace(std::make_tuple(v.x(), v.y(), v.z()), static_cast<int>(unique.size()));
+    if (inserted) unique.push_back(v);
+    remap[i] = it->second;
+  }
+  const int merged = static_cast<int>(mesh.vertices.size() - unique.size());
+  for (Eigen::Vector3i& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) t(k) = remap[t(k)];
+  mesh.vertices = std::move(unique);
+  return merged;
+}
+
+MeshTopology referenceTopology(const TriangleMesh& mesh) {
+  std::map<std::pair<int, int>, std::pair<int, int>> edges;
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const int from = t(k), to = t((k + 1) % 3);
+      auto& uses = edges[{std::min(from, to), std::max(from, to)}];
+      (from < to ? uses.first : uses.second) += 1;
+    }
+  MeshTopology topology;
+  for (const auto& [edge, uses] : edges) {
+    const int total = uses.first + uses.second;
+    if (total == 1) ++topology.boundaryEdges;
+    else if (total > 2) ++topology.nonManifoldEdges;
+    else if (uses.first != 1) ++topology.inconsistentEdges;
+  }
+  return topology;
+}
+
+TEST(JoinIdenticalVertices, AgreesWithAnOrderedMapOnRandomSoups) {
+  // Coordinates drawn from a few values (many exact repeats), including -0 and +0, which
+  // compare equal and must join; the survivors must be the first occurrences, in order.
+  std::mt19937_64 rng(20261214);
+  const double values[] = {-0.0, 0.0, 1.0, -1.0, 0.1, 1e-300, std::nextafter(1.0, 2.0), 3e8};
+  std::uniform_int_distribution<int> pick(0, 7);
+  for (int trial = 0; trial < 20; ++trial) {
+    TriangleMesh m;
+    for (int i = 0; i < 3 * 400; ++i) m.vertices.emplace_back(values[pick(rng)], values[pick(rng)], values[pick(rng)]);
+    for (int i = 0; i < 400; ++i) m.triangles.emplace_back(3 * i, 3 * i + 1, 3 * i + 2);
+    TriangleMesh expected = m;
+    const int expectedMerged = referenceJoin(expected);
+    EXPECT_EQ(joinIdenticalVertices(m), expectedMerged) << trial;
+    ASSERT_EQ(m.vertices.size(), expected.vertices.size()) << trial;
+    for (std::size_t i = 0; i < m.vertices.size(); ++i) {
+      // Bitwise, so a -0 kept where the reference keeps -0.
+      EXPECT_EQ(std::signbit(m.vertices[i].x()), std::signbit(expected.vertices[i].x())) << trial;
+      EXPECT_EQ(m.vertices[i], expected.vertices[i]) << trial;
+    }
+    EXPECT_EQ(m.triangles, expected.triangles) << trial;
+  }
+}
+
+TEST(MeshTopology, AgreesWithAnOrderedMapOnRandomMeshes) {
+  // Random triples over a few vertices: boundary, inconsistent and non-manifold edges of every
+  // multiplicity, fans included.
+  std::mt19937_64 rng(4242);
+  for (int trial = 0; trial < 50; ++trial) {
+    const int vertexCount = 4 + trial;
+    std::uniform_int_distribution<int> pick(0, vertexCount - 1);
+    TriangleMesh m;
+    m.vertices.assign(static_cast<std::size_t>(vertexCount), Vec3::Zero());
+    for (int i = 0; i < 3 * vertexCount; ++i) {
+      const int a = pick(rng), b = pick(rng), c = pick(rng);
+      if (a != b && b != c && c != a) m.triangles.emplace_back(a, b, c);
+    }
+    const MeshTopology expected = referenceTopology(m), got = meshTopology(m);
+    EXPECT_EQ(got.boundaryEdges, expected.boundaryEdges) << trial;
+    EXPECT_EQ(got.nonManifoldEdges, expected.nonManifoldEdges) << trial;
+    EXPECT_EQ(got.inconsistentEdges, expected.inconsistentEdges) << trial;
+  }
+  TriangleMesh closed = soup(box());
+  joinIdenticalVertices(closed);
+  EXPECT_TRUE(meshTopology(closed).watertight());
+  EXPECT_TRUE(meshTopology(TriangleMesh{}).watertight());  // no edges at all
 }
 
 }  // namespace

@@ -116,6 +116,15 @@ TEST_F(MeshImport, BundledMeshesAreClosedWithTheirVolume) {
     EXPECT_NEAR(m.signedVolume, signedVolume(reference), 1e-12 * signedVolume(reference)) << name;
     EXPECT_GT(m.signedVolume, 6e-4) << name;  // about pi 0.03^2 0.3 less the boattail and ogive
     EXPECT_LT(m.signedVolume, 8.5e-4) << name;
+    // Joined as it is read, the import is the independent reading joined afterwards, vertex
+    // for vertex and index for index (first occurrences, in file order), and scaled exactly.
+    EXPECT_EQ(m.mesh.vertices, reference.vertices) << name;
+    EXPECT_EQ(m.mesh.triangles, reference.triangles) << name;
+    EXPECT_EQ(m.joinedVertices, static_cast<int>(3 * reference.triangles.size() - reference.vertices.size())) << name;
+    const ImportedMesh mm = importMesh(path, 1e-3);
+    ASSERT_EQ(mm.mesh.vertices.size(), reference.vertices.size()) << name;
+    for (std::size_t i = 0; i < reference.vertices.size(); ++i)
+      ASSERT_EQ(mm.mesh.vertices[i], reference.vertices[i] * 1e-3) << name << " " << i;
   }
 }
 
@@ -408,6 +417,14 @@ TEST_F(MeshImport, ScaleIsApplied) {
   for (std::size_t i = 0; i < metres.mesh.vertices.size(); ++i)
     EXPECT_EQ(millimetres.mesh.vertices[i], metres.mesh.vertices[i] * 1e-3);
   EXPECT_NEAR(millimetres.signedVolume, 8e-9, 1e-21);
+  // A finite scale that takes a finite coordinate past the largest double is refused, not
+  // turned into an infinite vertex.
+  try {
+    importMesh(write("far.stl", asciiStl(cube(1e30))), 1e300, "bodies[0].geometry.scale");
+    ADD_FAILURE() << "overflowing scale accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.problem().find("overflows once scaled"), std::string::npos) << e.what();
+  }
   for (double bad : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     try {
       importMesh(file, bad, "bodies[0].geometry.scale");
