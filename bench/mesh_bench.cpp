@@ -29,6 +29,7 @@
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <new>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -969,8 +970,8 @@ BENCHMARK(BM_Paired_BvhFitCollide)->ArgName("mix")->Arg(-1)->Arg(1)->MinTime(0.5
 void BM_Paired_Import(benchmark::State& state) {
   const std::string& path = largeStl();
   const TriangleMesh& body = largeMesh();
-  std::array<double, 7> seconds{};
-  runPaired<7>(state,
+  std::array<double, 8> seconds{};
+  runPaired<8>(state,
                {[&]() -> std::size_t {
                   MeshBody b = makeMeshBody(io::importMesh(path, 1.0).mesh);
                   benchmark::DoNotOptimize(&b.shape->fclGeometry());
@@ -988,16 +989,25 @@ void BM_Paired_Import(benchmark::State& state) {
                 },
                 [&] { return readWithAssimp(path, kAssimpReads[0].flags); },
                 [&] { return readWithAssimp(path, kAssimpReads[1].flags); },
-                [&] { return readWithAssimp(path, kAssimpReads[2].flags); }},
+                [&] { return readWithAssimp(path, kAssimpReads[2].flags); },
+                // FCL's node array alone, as BVHModel::endModel() allocates it (2N - 1 nodes of
+                // 256 B): the part of the BVH build that no fitter can change.
+                [&]() -> std::size_t {
+                  auto* nodes = new (std::nothrow) fcl::BVNode<fcl::OBBRSSd>[2 * body.triangles.size() - 1];
+                  benchmark::DoNotOptimize(nodes);
+                  delete[] nodes;
+                  return 1;
+                }},
                seconds);
   const double n = static_cast<double>(state.iterations());
   const char* const names[] = {"pipeline_ms", "no_bvh_ms", "importMesh_ms", "bvh_ms",
-                               "read0_ms",    "read_pp_ms", "read_ours_ms"};
+                               "read0_ms",    "read_pp_ms", "read_ours_ms", "bvh_nodes_ms"};
   for (std::size_t k = 0; k < seconds.size(); ++k) state.counters[names[k]] = 1e3 * seconds[k] / n;
   state.counters["pipeline_over_read0"] = seconds[0] / seconds[4];
   state.counters["pipeline_over_read_pp"] = seconds[0] / seconds[5];
   state.counters["no_bvh_over_read0"] = seconds[1] / seconds[4];
   state.counters["no_bvh_over_read_pp"] = seconds[1] / seconds[5];
+  state.counters["bvh_nodes_over_read0"] = seconds[7] / seconds[4];
 }
 BENCHMARK(BM_Paired_Import)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 

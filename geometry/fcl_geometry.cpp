@@ -49,6 +49,94 @@ namespace {
 // is FCL's, node for node, so collision results are unchanged (tested bitwise against FCL's
 // fitter in tests/geometry/fcl_geometry_test.cpp).
 
+// fcl::eigen_old (fcl/math/geometry-inl.h, Jacobi rotations), its arithmetic unchanged, here
+// so that it is inlined and unrolled for the 3 x 3 case; FCL's copy is an out-of-line call.
+// The bitwise tests against FCL's fitter hold it to the same results.
+void jacobiEigen(const fcl::Matrix3d& m, fcl::Vector3d& dout, fcl::Matrix3d& vout) {
+  fcl::Matrix3d R(m);
+  constexpr int n = 3;
+  double b[3], z[3], d[3];
+  double v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (int ip = 0; ip < n; ++ip) {
+    b[ip] = d[ip] = R(ip, ip);
+    z[ip] = 0;
+  }
+  for (int i = 0; i < 50; ++i) {
+    double sm = 0;
+    for (int ip = 0; ip < n; ++ip)
+      for (int iq = ip + 1; iq < n; ++iq) sm += std::abs(R(ip, iq));
+    if (sm == 0.0) {
+      vout.col(0) << v[0][0], v[0][1], v[0][2];
+      vout.col(1) << v[1][0], v[1][1], v[1][2];
+      vout.col(2) << v[2][0], v[2][1], v[2][2];
+      dout[0] = d[0];
+      dout[1] = d[1];
+      dout[2] = d[2];
+      return;
+    }
+    const double tresh = i < 3 ? 0.2 * sm / (n * n) : 0.0;
+    for (int ip = 0; ip < n; ++ip) {
+      for (int iq = ip + 1; iq < n; ++iq) {
+        double g = 100.0 * std::abs(R(ip, iq));
+        if (i > 3 && std::abs(d[ip]) + g == std::abs(d[ip]) && std::abs(d[iq]) + g == std::abs(d[iq])) {
+          R(ip, iq) = 0.0;
+        } else if (std::abs(R(ip, iq)) > tresh) {
+          double h = d[iq] - d[ip], t;
+          if (std::abs(h) + g == std::abs(h)) {
+            t = (R(ip, iq)) / h;
+          } else {
+            const double theta = 0.5 * h / (R(ip, iq));
+            t = 1.0 / (std::abs(theta) + std::sqrt(1.0 + theta * theta));
+            if (theta < 0.0) t = -t;
+          }
+          const double c = 1.0 / std::sqrt(1 + t * t);
+          const double s = t * c;
+          const double tau = s / (1.0 + c);
+          h = t * R(ip, iq);
+          z[ip] -= h;
+          z[iq] += h;
+          d[ip] -= h;
+          d[iq] += h;
+          R(ip, iq) = 0.0;
+          for (int j = 0; j < ip; ++j) {
+            g = R(j, ip);
+            h = R(j, iq);
+            R(j, ip) = g - s * (h + g * tau);
+            R(j, iq) = h + s * (g - h * tau);
+          }
+          for (int j = ip + 1; j < iq; ++j) {
+            g = R(ip, j);
+            h = R(j, iq);
+            R(ip, j) = g - s * (h + g * tau);
+            R(j, iq) = h + s * (g - h * tau);
+          }
+          for (int j = iq + 1; j < n; ++j) {
+            g = R(ip, j);
+            h = R(iq, j);
+            R(ip, j) = g - s * (h + g * tau);
+            R(iq, j) = h + s * (g - h * tau);
+          }
+          for (int j = 0; j < n; ++j) {
+            g = v[j][ip];
+            h = v[j][iq];
+            v[j][ip] = g - s * (h + g * tau);
+            v[j][iq] = h + s * (g - h * tau);
+          }
+        }
+      }
+    }
+    for (int ip = 0; ip < n; ++ip) {
+      b[ip] += z[ip];
+      d[ip] = b[ip];
+      z[ip] = 0.0;
+    }
+  }
+  // FCL prints "too many iterations" and leaves dout and vout as they were; a symmetric 3 x 3
+  // matrix converges in a handful of sweeps, so this is not reached. Fall back to FCL's own
+  // call, which does exactly that, rather than invent an answer.
+  fcl::eigen_old(m, dout, vout);
+}
+
 // One record per triangle, read at every level of the tree: its three vertices (copied, so a
 // node's pass reads one record per triangle instead of an index triple and three vertices
 // scattered in the vertex array) and its terms of the covariance sums.
@@ -156,7 +244,7 @@ fcl::OBBRSSd FusedObbRssFitter::fit(unsigned int* primitives, int count) {
   m(2, 1) = m(1, 2);
   fcl::Matrix3d eigenvectors;
   fcl::Vector3d eigenvalues;
-  fcl::eigen_old(m, eigenvalues, eigenvectors);
+  jacobiEigen(m, eigenvalues, eigenvectors);
   fcl::OBBRSSd bv;
   fcl::axisFromEigen(eigenvectors, eigenvalues, bv.obb.axis);
   bv.rss.axis = bv.obb.axis;
