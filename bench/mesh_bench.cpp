@@ -1,6 +1,7 @@
 // Benchmarks of issue 3 (mesh bodies), each against its peer in the same run:
 //   1. FCL's BVH kinds (OBBRSS, RSS, kIOS): collide with contacts between two fine
-//      submunition meshes on near-contact poses, and the BVH build;
+//      submunition meshes on near-contact poses, and the BVH build; the OBBRSS build with
+//      FCL's fitter against the adapter's fused one (the same tree), build time and collide;
 //   2. the overhead of the service on a mesh pair (findContacts on a 2-body service) against
 //      fcl::collide called directly on the same BVH with the same request;
 //   3. the prefilters' worth for elongated meshes: how many non-touching pairs of overlapping
@@ -75,8 +76,10 @@ const MeshBody& meshBody(int which) {
 }
 const MeshBody& fineBody() { return meshBody(0); }
 
-// A BVH of FCL built here the way geometry/fcl_geometry.cpp builds it (same vertices, same
-// triangles, same calls, so the same tree): the peer of the adapter, whose models are private.
+// A BVH of FCL built here with FCL's own fitter and splitter, from the same vertices and
+// triangles as geometry/fcl_geometry.cpp: the peer of the adapter, whose models are private.
+// The adapter's fused OBBRSS fitter gives this tree to the bit (BM_Paired_BvhFitCollide checks
+// it before timing; tests/geometry/fcl_geometry_test.cpp tests it).
 template <class BV>
 std::shared_ptr<fcl::CollisionGeometryd> buildBvh(const TriangleMesh& mesh) {
   auto model = std::make_shared<fcl::BVHModel<BV>>();
