@@ -34,9 +34,10 @@ struct Collector {
 
   void node(const aiNode& n, const aiMatrix4x4& parent) {
     const aiMatrix4x4 transform = parent * n.mTransformation;
-    // Skipping the identity is exact: 1 x + 0 y + 0 z + 0 is x for finite x, and a
-    // non-finite coordinate is an error either way.
-    const bool identity = transform.IsIdentity();
+    // Skipping the identity is exact: 1 x + 0 y + 0 z + 0 is x for finite x (bar the sign of
+    // a zero), and a non-finite coordinate is an error either way. Exactly the identity:
+    // aiMatrix4x4::IsIdentity() allows 1e-2 off, which would drop a small transform.
+    const bool identity = transform == aiMatrix4x4();
     for (unsigned m = 0; m < n.mNumMeshes; ++m) {
       // A mesh used by two nodes is placed twice, each with its own transform.
       const aiMesh& mesh = *scene.mMeshes[n.mMeshes[m]];

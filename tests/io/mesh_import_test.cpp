@@ -369,6 +369,52 @@ TEST_F(MeshImport, GltfNestedNodesAndTwoPrimitivesArePlacedByTheirTransforms) {
   }
 }
 
+TEST_F(MeshImport, GltfSmallNodeTransformIsApplied) {
+  // A translation of 4 mm and a scale of 1.005: inside the 1e-2 that assimp's
+  // aiMatrix4x4::IsIdentity() would call the identity, and still applied.
+  const std::array<Vec3, 4> p = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+  std::vector<unsigned char> buffer;
+  for (const Vec3& v : p)
+    for (int k = 0; k < 3; ++k) {
+      const float f = static_cast<float>(v(k));
+      unsigned char bytes[4];
+      std::memcpy(bytes, &f, 4);
+      buffer.insert(buffer.end(), bytes, bytes + 4);
+    }
+  for (std::uint16_t i : {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3}) {
+    buffer.push_back(static_cast<unsigned char>(i & 0xff));
+    buffer.push_back(static_cast<unsigned char>(i >> 8));
+  }
+  const std::string gltf = R"({
+  "asset": {"version": "2.0"},
+  "scene": 0,
+  "scenes": [{"nodes": [0]}],
+  "nodes": [{"translation": [0.004, 0, 0], "scale": [1.005, 1.005, 1.005], "mesh": 0}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "mode": 4}]}],
+  "accessors": [
+    {"bufferView": 0, "byteOffset": 0, "componentType": 5126, "count": 4, "type": "VEC3",
+     "min": [0, 0, 0], "max": [1, 1, 1]},
+    {"bufferView": 1, "byteOffset": 0, "componentType": 5123, "count": 12, "type": "SCALAR"}
+  ],
+  "bufferViews": [
+    {"buffer": 0, "byteOffset": 0, "byteLength": 48},
+    {"buffer": 0, "byteOffset": 48, "byteLength": 24}
+  ],
+  "buffers": [{"byteLength": 72, "uri": "data:application/octet-stream;base64,)" +
+                           base64(buffer) + R"("}]
+})";
+  const ImportedMesh m = importMesh(write("small.gltf", gltf), 1.0);
+  expectConsistent(m, "small.gltf");
+  ASSERT_EQ(m.mesh.vertices.size(), 4u);
+  for (const Vec3& v : p) {
+    const Vec3 expected = Vec3(0.004, 0.0, 0.0) + 1.005 * v;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const Vec3& w : m.mesh.vertices) nearest = std::min(nearest, (w - expected).norm());
+    EXPECT_LT(nearest, 1e-6) << expected.transpose();  // float transform and coordinates
+  }
+  EXPECT_NEAR(m.signedVolume, std::pow(1.005, 3) / 6.0, 1e-6);
+}
+
 TEST_F(MeshImport, InvertedMeshIsFlippedAndNoted) {
   TriangleMesh inward = cube(2.0, Vec3(-1.0, 4.0, 0.5));
   flipOrientation(inward);
