@@ -166,7 +166,7 @@ class FusedObbRssFitter final : public fcl::detail::BVFitterBase<fcl::OBBRSSd> {
     if (type != fcl::BVH_MODEL_TRIANGLES) throw std::logic_error("fused OBBRSS fitter: triangles only");
     vertices_ = vertices;
     triangles_ = triangles;
-    records_.clear();
+    records_.reset();
     fallback_.reset();
   }
   // Refitting a deformed model (FCL's update path, previous and current vertices): FCL's own
@@ -180,7 +180,7 @@ class FusedObbRssFitter final : public fcl::detail::BVFitterBase<fcl::OBBRSSd> {
   void clear() override {
     vertices_ = nullptr;
     triangles_ = nullptr;
-    records_ = {};
+    records_.reset();
     projected_ = {};
     if (fallback_) fallback_->clear();
   }
@@ -193,13 +193,14 @@ class FusedObbRssFitter final : public fcl::detail::BVFitterBase<fcl::OBBRSSd> {
   std::shared_ptr<SplitRule> rule_;
   fcl::Vector3d* vertices_ = nullptr;
   fcl::Triangle* triangles_ = nullptr;
-  std::vector<TriangleRecord> records_;
+  // Every field is written by prepare(): allocated without the zeroing a vector would do.
+  std::unique_ptr<TriangleRecord[]> records_;
   std::vector<fcl::Vector3d> projected_;  // the node's vertices in its axes, FCL's order
   std::unique_ptr<fcl::detail::BVFitter<fcl::OBBRSSd>> fallback_;
 };
 
 void FusedObbRssFitter::prepare() {
-  records_.resize(static_cast<std::size_t>(triangleCount_));
+  records_.reset(new TriangleRecord[static_cast<std::size_t>(triangleCount_)]);
   projected_.resize(3 * static_cast<std::size_t>(triangleCount_));
   for (int i = 0; i < triangleCount_; ++i) {
     const fcl::Triangle& t = triangles_[i];
@@ -223,7 +224,7 @@ void FusedObbRssFitter::prepare() {
 
 fcl::OBBRSSd FusedObbRssFitter::fit(unsigned int* primitives, int count) {
   if (fallback_) return fallback_->fit(primitives, count);
-  if (records_.empty()) prepare();
+  if (!records_) prepare();
   // Covariance, as fcl::getCovariance.
   double s1[3] = {0.0, 0.0, 0.0}, s2[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   for (int i = 0; i < count; ++i) {
