@@ -41,13 +41,14 @@ namespace {
 // times over (docs/performance.md, "Mesh bodies", 5).
 //
 // The fitter below computes the same bounding volumes, to the bit: the same covariance, from
-// per-triangle sums computed once per mesh instead of once per level (FCL adds, for each
+// per-triangle records made once per mesh instead of once per level (FCL adds, for each
 // triangle, p1 + p2 + p3 and six sums of products of its three vertices: the same values,
-// added in the same order); the same Jacobi and axes (FCL's own functions); one projection of
-// the vertices, kept in a buffer reused from node to node, for both the OBB and the RSS; and
-// the splitting value from the covariance's vertex sum, which is FCL's centroid sum. The tree
-// is FCL's, node for node, so collision results are unchanged (tested bitwise against FCL's
-// fitter in tests/geometry/fcl_geometry_test.cpp).
+// added in the same order); the same Jacobi (FCL's, inlined) and axes (FCL's axisFromEigen);
+// one projection of the vertices, kept in a buffer reused from node to node, for both the OBB
+// and the RSS; and the splitting value from the covariance's vertex sum, which is FCL's
+// centroid sum. The tree is FCL's, node for node, so collision results are unchanged (tested
+// bitwise against FCL's fitter in tests/geometry/fcl_geometry_test.cpp). What it saves, and
+// what it cannot (FCL's 256-byte nodes, allocated in endModel): docs/performance.md.
 
 // fcl::eigen_old (fcl/math/geometry-inl.h, Jacobi rotations), its arithmetic unchanged, here
 // so that it is inlined and unrolled for the 3 x 3 case; FCL's copy is an out-of-line call.
