@@ -1,5 +1,7 @@
 #include "core/host_integrator.h"
 
+#include <cmath>
+
 namespace scatter {
 namespace {
 
@@ -16,33 +18,57 @@ Eigen::Vector4d quaternionRate(const Eigen::Vector4d& q, const Vec3& omega) {
                                q(0) * omega(2) + q(1) * omega(1) - q(2) * omega(0));
 }
 
-AttitudeRate attitudeRate(const Eigen::Vector4d& q, const Vec3& momentum, const Mat3& inverseInertia) {
-  const Vec3 omega = inverseInertia * momentum;
+AttitudeRate attitudeRate(const Eigen::Vector4d& q, const Vec3& momentum, const MassProperties& mass) {
+  const Vec3 omega = inverseInertiaTimes(mass, momentum);  // w = J H [26]
   return {quaternionRate(q, omega), momentum.cross(omega)};
+}
+
+// One classical RK4 step of (q, H), q renormalised.
+void attitudeStep(Eigen::Vector4d& q0, Vec3& h0, const MassProperties& mass, double dt) {
+  const AttitudeRate k1 = attitudeRate(q0, h0, mass);
+  const AttitudeRate k2 =
+      attitudeRate(q0 + 0.5 * dt * k1.quaternionRate, h0 + 0.5 * dt * k1.momentumRate, mass);
+  const AttitudeRate k3 =
+      attitudeRate(q0 + 0.5 * dt * k2.quaternionRate, h0 + 0.5 * dt * k2.momentumRate, mass);
+  const AttitudeRate k4 = attitudeRate(q0 + dt * k3.quaternionRate, h0 + dt * k3.momentumRate, mass);
+  q0 += (dt / 6.0) * (k1.quaternionRate + 2.0 * k2.quaternionRate + 2.0 * k3.quaternionRate +
+                      k4.quaternionRate);
+  h0 += (dt / 6.0) * (k1.momentumRate + 2.0 * k2.momentumRate + 2.0 * k3.momentumRate +
+                      k4.momentumRate);
+  // Renormalised as a quaternion (the same rounding as before substeps existed).
+  const Quat unit = Quat(q0(0), q0(1), q0(2), q0(3)).normalized();
+  q0 = Eigen::Vector4d(unit.w(), unit.x(), unit.y(), unit.z());
 }
 
 }  // namespace
 
-void integrateBody(BodyState& state, const MassProperties& mass, const Vec3& gravity, double dt) {
+IntegrationStep substepsFor(double rotationPerStep) {
+  IntegrationStep step;
+  if (!(rotationPerStep > kMaxRotationPerSubstep)) return step;  // also NaN: one step, caught later
+  const double needed = std::ceil(rotationPerStep / kMaxRotationPerSubstep);
+  if (needed > kMaxSubsteps) {
+    step.substeps = kMaxSubsteps;
+    step.substepLimitReached = true;
+  } else {
+    step.substeps = static_cast<int>(needed);
+  }
+  return step;
+}
+
+IntegrationStep integrateBody(BodyState& state, const MassProperties& mass, const Vec3& gravity,
+                              double dt) {
   state.positionInertial += dt * state.velocityInertial + (0.5 * dt * dt) * gravity;
   state.velocityInertial += dt * gravity;
 
-  const Mat3& J = mass.inverseInertiaBody;
-  const Eigen::Vector4d q0(state.orientation.w(), state.orientation.x(), state.orientation.y(),
-                           state.orientation.z());
-  const Vec3 h0 = mass.inertiaBody * state.omegaBody;
-  const AttitudeRate k1 = attitudeRate(q0, h0, J);
-  const AttitudeRate k2 =
-      attitudeRate(q0 + 0.5 * dt * k1.quaternionRate, h0 + 0.5 * dt * k1.momentumRate, J);
-  const AttitudeRate k3 =
-      attitudeRate(q0 + 0.5 * dt * k2.quaternionRate, h0 + 0.5 * dt * k2.momentumRate, J);
-  const AttitudeRate k4 = attitudeRate(q0 + dt * k3.quaternionRate, h0 + dt * k3.momentumRate, J);
-  const Eigen::Vector4d q1 = q0 + (dt / 6.0) * (k1.quaternionRate + 2.0 * k2.quaternionRate +
-                                                2.0 * k3.quaternionRate + k4.quaternionRate);
-  const Vec3 h1 = h0 + (dt / 6.0) * (k1.momentumRate + 2.0 * k2.momentumRate +
-                                     2.0 * k3.momentumRate + k4.momentumRate);
-  state.orientation = Quat(q1(0), q1(1), q1(2), q1(3)).normalized();
-  state.omegaBody = J * h1;
+  const IntegrationStep step = substepsFor(state.omegaBody.norm() * dt);
+  Eigen::Vector4d q(state.orientation.w(), state.orientation.x(), state.orientation.y(),
+                    state.orientation.z());
+  Vec3 h = mass.inertiaBody * state.omegaBody;
+  const double substep = dt / step.substeps;
+  for (int k = 0; k < step.substeps; ++k) attitudeStep(q, h, mass, substep);
+  state.orientation = Quat(q(0), q(1), q(2), q(3));
+  state.omegaBody = inverseInertiaTimes(mass, h);
+  return step;
 }
 
 double kineticEnergy(const BodyState& state, const MassProperties& mass) {

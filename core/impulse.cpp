@@ -28,9 +28,7 @@ ContactImpulse resolveContactAtArms(BodyState& a, const MassProperties& massA, c
                                b.omegaBody.norm() * armInertialB.norm();
   if (!(result.approachSpeed > tolerance::kApproachSpeed * velocityScale)) return result;
 
-  result.impulse = impulseMagnitude(restitution, result.approachSpeed, massA.inverseMass,
-                                    massB.inverseMass, armA, massA.inverseInertiaBody, armB,
-                                    massB.inverseInertiaBody);
+  result.impulse = impulseMagnitude(restitution, result.approachSpeed, massA, armA, massB, armB);
   result.applied = true;
   applyImpulse(a, massA, result.impulse, normalA, armA);
   applyImpulse(b, massB, result.impulse, normalB, armB);

@@ -33,11 +33,21 @@ inline double impulseMagnitude(double restitution, double approach, double inver
   return (1.0 + restitution) * approach / effectiveInverseMass;
 }
 
+// The same from the bodies' mass properties, with J q formed by inverseInertiaTimes (refined
+// for badly conditioned tensors: a slender rod's q.J q keeps its digits at cond 1e12).
+inline double impulseMagnitude(double restitution, double approach, const MassProperties& massA,
+                               const Vec3& armA, const MassProperties& massB, const Vec3& armB) {
+  const double effectiveInverseMass = massA.inverseMass + massB.inverseMass +
+                                      armA.dot(inverseInertiaTimes(massA, armA)) +
+                                      armB.dot(inverseInertiaTimes(massB, armB));
+  return (1.0 + restitution) * approach / effectiveInverseMass;
+}
+
 // u+ = u - G n_body / m [34]; w+ = w - G J q [35] (H+ = H - G q in body axes).
 inline void applyImpulse(BodyState& state, const MassProperties& mass, double impulse,
                          const Vec3& normalOfBody, const Vec3& arm) {
   state.velocityInertial -= (impulse * mass.inverseMass) * normalOfBody;
-  state.omegaBody -= impulse * (mass.inverseInertiaBody * arm);
+  state.omegaBody -= impulse * inverseInertiaTimes(mass, arm);
 }
 
 struct ContactImpulse {

@@ -1,9 +1,13 @@
 #include "core/simulation.h"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "core/host_integrator.h"
+#include "core/impulse.h"
+#include "core/time_step_safety.h"
 
 namespace scatter {
 
@@ -40,6 +44,76 @@ void checkFinite(std::span<const BodyState> states, double time) {
   }
 }
 
+// Every body by h, noting the attitude integrator's limits.
+void advanceAll(const CollisionService& service, std::vector<BodyState>& states, const Vec3& gravity,
+                double h, TimeStepSafetyStats& stats) {
+  for (int i = 0; i < service.bodyCount(); ++i) {
+    stats.maxRotationPerStep = std::max(stats.maxRotationPerStep, states[i].omegaBody.norm() * h);
+    if (integrateBody(states[i], service.massProperties(i), gravity, h).substepLimitReached)
+      ++stats.substepLimitHits;
+  }
+}
+
+void noteRisks(const std::vector<TunnellingRisk>& risks, double stepStart, TimeStepSafetyStats& stats) {
+  if (risks.empty()) return;
+  ++stats.stepsAtRisk;
+  stats.pairsAtRisk += static_cast<std::int64_t>(risks.size());
+  for (const TunnellingRisk& r : risks) {
+    stats.worstTravelRatio = std::max(stats.worstTravelRatio, r.travel / r.thickness);
+    if (!stats.hasFirstRisk) {
+      stats.hasFirstRisk = true;
+      stats.firstRiskTime = stepStart;
+      stats.firstRiskBodyA = r.bodyA;
+      stats.firstRiskBodyB = r.bodyB;
+      stats.firstRiskTravel = r.travel;
+      stats.firstRiskThickness = r.thickness;
+    }
+  }
+}
+
+// The continuous check over one step (SimulationSettings::continuousCollision): advance to the
+// earliest time of impact among the pairs at risk, apply [36] there, repeat over what is left
+// of the step, then finish it. Returns the impulses applied, each reported to the observer at
+// its own time.
+void stepWithImpacts(CollisionService& service, std::vector<BodyState>& states,
+                     const SimulationSettings& settings, double stepStart,
+                     std::vector<TunnellingRisk> risks, SimulationResult& result,
+                     SimulationObserver& observer) {
+  const double dt = settings.timeStep;
+  double elapsed = 0.0;
+  int impacts = 0;
+  for (; impacts < kMaxImpactsPerStep; ++impacts) {
+    const double remaining = dt - elapsed;
+    if (!(remaining > 0.0)) break;
+    if (impacts > 0) risks = tunnellingRisks(service, states, remaining);
+    std::optional<TimeOfImpact> first;
+    for (const TunnellingRisk& r : risks) {
+      auto impact = timeOfImpact(service, r.bodyA, r.bodyB, states[r.bodyA], states[r.bodyB],
+                                 remaining, settings.gravity);
+      if (impact && (!first || impact->time < first->time)) first = std::move(impact);
+    }
+    if (!first) break;
+    advanceAll(service, states, settings.gravity, first->time, result.timeStepSafety);
+    elapsed += first->time;
+    const Contact& c = first->contact;
+    const ContactImpulse applied = resolveContactAtArms(
+        states[c.bodyA], service.massProperties(c.bodyA),
+        rotationBodyToInertial(states[c.bodyA]).transpose(), states[c.bodyB],
+        service.massProperties(c.bodyB), rotationBodyToInertial(states[c.bodyB]).transpose(),
+        c.armA, c.armB, c.normalInertial, service.settings().restitution);
+    if (!applied.applied) continue;
+    CollisionReport report;
+    report.contacts.push_back(c);
+    report.impulses.push_back({0, c.bodyA, c.bodyB, applied.approachSpeed, applied.impulse, 0});
+    report.sweeps = 1;
+    ++result.impulses;
+    ++result.timeStepSafety.impactsResolved;
+    observer.onCollisions(stepStart + elapsed, report);
+  }
+  if (impacts == kMaxImpactsPerStep) ++result.timeStepSafety.impactLimitSteps;
+  if (dt - elapsed > 0.0) advanceAll(service, states, settings.gravity, dt - elapsed, result.timeStepSafety);
+}
+
 }  // namespace
 
 SimulationResult runSimulation(CollisionService& service, std::vector<BodyState> states,
@@ -70,8 +144,16 @@ SimulationResult runSimulation(CollisionService& service, std::vector<BodyState>
   double nextOutput = interval;
   for (std::int64_t step = 1; step <= result.steps; ++step) {
     const double time = static_cast<double>(step) * settings.timeStep;
-    for (int i = 0; i < service.bodyCount(); ++i)
-      integrateBody(states[i], service.massProperties(i), settings.gravity, settings.timeStep);
+    const double stepStart = static_cast<double>(step - 1) * settings.timeStep;
+    std::vector<TunnellingRisk> risks;
+    if (settings.detectTunnelling || settings.continuousCollision)
+      risks = tunnellingRisks(service, states, settings.timeStep);
+    noteRisks(risks, stepStart, result.timeStepSafety);
+    if (settings.continuousCollision && !risks.empty()) {
+      stepWithImpacts(service, states, settings, stepStart, std::move(risks), result, observer);
+    } else {
+      advanceAll(service, states, settings.gravity, settings.timeStep, result.timeStepSafety);
+    }
     checkFinite(states, time);
     check(time);
     const bool last = step == result.steps;

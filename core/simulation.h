@@ -17,6 +17,36 @@ struct SimulationSettings {
   double timeStep = 0.0;        // s
   double outputInterval = 0.0;  // s; 0: every step
   Vec3 gravity = Vec3::Zero();  // m/s^2
+  // Time-step safety (core/time_step_safety.h): at the start of every step the pairs at risk
+  // of tunnelling are found and counted (SimulationResult::timeStepSafety), unless
+  // detectTunnelling is off. With continuousCollision on, each step with pairs at risk is
+  // advanced to the earliest time of impact among them, the impulse of [36] applied to that
+  // pair there, and the rest of the step taken the same way (at most kMaxImpactsPerStep
+  // impacts a step), then the usual end-of-step check runs. A step without risk is the same
+  // single step either way, bit for bit.
+  bool detectTunnelling = true;
+  bool continuousCollision = false;
+};
+
+// Impacts the continuous check resolves within one step before it completes the step plainly.
+inline constexpr int kMaxImpactsPerStep = 64;
+
+// What the host saw of its time step's limits (docs/stability.md).
+struct TimeStepSafetyStats {
+  std::int64_t stepsAtRisk = 0;  // steps that began with at least one pair at risk
+  std::int64_t pairsAtRisk = 0;  // pairs at risk, summed over steps
+  double worstTravelRatio = 0.0;  // largest travel / thickness of a pair at risk
+  // The first pair at risk: the start time of its step, the pair, and its travel and thickness.
+  bool hasFirstRisk = false;
+  double firstRiskTime = 0.0;
+  BodyId firstRiskBodyA = 0, firstRiskBodyB = 0;
+  double firstRiskTravel = 0.0, firstRiskThickness = 0.0;
+  std::int64_t impactsResolved = 0;  // impulses applied by the continuous check
+  std::int64_t impactLimitSteps = 0;  // steps that used up kMaxImpactsPerStep
+  // The attitude integrator (core/host_integrator.h): the largest |w| dt of a step, and the
+  // body-steps that would have needed more than kMaxSubsteps substeps (less accurate).
+  double maxRotationPerStep = 0.0;
+  std::int64_t substepLimitHits = 0;
 };
 
 // Callbacks of one run; every method is optional.
@@ -50,6 +80,7 @@ struct SimulationResult {
   SystemTotals initial;
   SystemTotals final;
   HierarchyCounters counters;
+  TimeStepSafetyStats timeStepSafety;
 };
 
 // A state became non-finite during the run (exit status 1 in the CLI).

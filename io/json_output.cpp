@@ -96,6 +96,32 @@ OrderedJson countersJson(const HierarchyCounters& c) {
           {"element", stage(c.element)}};
 }
 
+OrderedJson timeStepSafetyJson(const Scene& scene, const TimeStepSafetyStats& stats) {
+  OrderedJson out;
+  out["continuous_collision"] = scene.continuousCollision;
+  out["steps_at_risk"] = stats.stepsAtRisk;
+  out["pairs_at_risk"] = stats.pairsAtRisk;
+  out["worst_travel_ratio"] = stats.worstTravelRatio;
+  if (stats.hasFirstRisk) {
+    auto name = [&](BodyId id) {
+      return id >= 0 && id < static_cast<int>(scene.bodies.size()) ? scene.bodies[id].name
+                                                                   : std::to_string(id);
+    };
+    out["first_risk"] = {{"time", stats.firstRiskTime},
+                         {"body_a", name(stats.firstRiskBodyA)},
+                         {"body_b", name(stats.firstRiskBodyB)},
+                         {"travel", stats.firstRiskTravel},
+                         {"thickness", stats.firstRiskThickness}};
+  } else {
+    out["first_risk"] = nullptr;
+  }
+  out["impacts_resolved"] = stats.impactsResolved;
+  out["impact_limit_steps"] = stats.impactLimitSteps;
+  out["max_rotation_per_step"] = stats.maxRotationPerStep;
+  out["substep_limit_hits"] = stats.substepLimitHits;
+  return out;
+}
+
 OrderedJson collideJson(const Scene& scene, const CollisionService& service,
                         std::span<const BodyState> before, std::span<const BodyState> after,
                         const CollisionReport& report) {

@@ -34,6 +34,12 @@ void addTotals(OrderedJson& out, const SystemTotals& initial, const SystemTotals
 //  "element": ...}
 OrderedJson countersJson(const HierarchyCounters& counters);
 
+// summary.json's "time_step_safety" (docs/interface.md): {"continuous_collision": bool,
+// "steps_at_risk", "pairs_at_risk", "worst_travel_ratio", "first_risk": {"time", "body_a",
+// "body_b", "travel", "thickness"} or null, "impacts_resolved", "impact_limit_steps",
+// "max_rotation_per_step", "substep_limit_hits"}.
+OrderedJson timeStepSafetyJson(const Scene& scene, const TimeStepSafetyStats& stats);
+
 // The answer of `scatter collide`: bodies after the impulses, one entry per contact found
 // (body_a, body_b, point, normal, impulse = the sum of G applied to it over all sweeps, 0 when
 // the pair was not approaching; then depth, touching_element_pairs, impulses_applied), the

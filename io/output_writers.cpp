@@ -140,6 +140,7 @@ std::string summaryText(const Scene& scene, const SimulationResult& result) {
   addTotals(out, result.initial, result.final);
   out["sweep_limit_hits"] = result.sweepLimitHits;
   out["hierarchy"] = countersJson(result.counters);
+  out["time_step_safety"] = timeStepSafetyJson(scene, result.timeStepSafety);
   return prettyJson(out);
 }
 

@@ -649,6 +649,12 @@ Scene parseScene(const std::string& text, const std::filesystem::path& file) {
       in.fail("output_interval", "must not be negative, got " + formatDouble(scene.outputInterval));
   }
 
+  if (const Json* continuous = in.find(root, "continuous_collision")) {
+    if (!continuous->is_boolean())
+      in.fail("continuous_collision", "must be true or false, got " + describe(*continuous));
+    scene.continuousCollision = continuous->get<bool>();
+  }
+
   const Json& bodies = in.array(in.require(root, "", "bodies"), "bodies", "an array of bodies");
   if (bodies.empty()) in.fail("bodies", "is empty (a scene needs at least one body)");
   std::map<std::string, std::size_t> seen;

@@ -68,6 +68,9 @@ struct Scene {
   Vec3 gravity = Vec3::Zero();
   double restitution = 1.0;
   double outputInterval = 0.0;  // s; 0: every step (the default)
+  // `continuous_collision` (default false): the continuous check of core/time_step_safety.h
+  // for pairs at risk of tunnelling (SimulationSettings::continuousCollision).
+  bool continuousCollision = false;
   std::vector<SceneBody> bodies;
 };
 

@@ -8,6 +8,7 @@
 
 #include "apps/scatter/progress_bar.h"
 #include "core/collision_service.h"
+#include "core/host_integrator.h"
 #include "core/simulation.h"
 #include "io/json_output.h"
 #include "io/number_format.h"
@@ -45,6 +46,35 @@ CollisionSettings collisionSettings(const io::Scene& scene, int maxSweeps) {
   settings.restitution = scene.restitution;
   settings.maxSweeps = maxSweeps;
   return settings;
+}
+
+// The limits a finished run ran into, one line each on standard error (also in summary.json):
+// pairs that could tunnel between checks, a resolution loop that hit its bound, spin too fast
+// for the attitude integrator's substeps.
+void reportWarnings(const io::Scene& scene, const std::string& sceneFile, const SimulationResult& r,
+                    int maxSweeps) {
+  const TimeStepSafetyStats& s = r.timeStepSafety;
+  auto name = [&](BodyId id) { return "\"" + scene.bodies[static_cast<std::size_t>(id)].name + "\""; };
+  auto warn = [&](const std::string& what) {
+    std::fprintf(stderr, "scatter: warning: %s: %s\n", sceneFile.c_str(), what.c_str());
+  };
+  if (s.hasFirstRisk && !scene.continuousCollision)
+    warn(std::to_string(s.stepsAtRisk) + " steps had pairs at risk of tunnelling (first at t = " +
+         io::formatDouble(s.firstRiskTime) + " s: bodies " + name(s.firstRiskBodyA) + " and " +
+         name(s.firstRiskBodyB) + " can close by " + io::formatDouble(s.firstRiskTravel) +
+         " m in a step against a thickness of " + io::formatDouble(s.firstRiskThickness) +
+         " m); use a smaller time_step or set \"continuous_collision\": true");
+  if (s.impactLimitSteps > 0)
+    warn(std::to_string(s.impactLimitSteps) + " steps used up the continuous check's " +
+         std::to_string(kMaxImpactsPerStep) + " impacts; use a smaller time_step");
+  if (r.sweepLimitHits > 0)
+    warn(std::to_string(r.sweepLimitHits) + " collision checks hit the resolution loop's bound (" +
+         std::to_string(maxSweeps) + " sweeps): some contacts may still approach");
+  if (s.substepLimitHits > 0)
+    warn("spin too fast for the time step: |w| dt up to " + io::formatDouble(s.maxRotationPerStep) +
+         " rad in a step needs more than " + std::to_string(kMaxSubsteps) +
+         " attitude substeps (" + std::to_string(s.substepLimitHits) +
+         " body steps less accurate); use a smaller time_step");
 }
 
 }  // namespace
@@ -95,6 +125,7 @@ int simulate(const SimulateOptions& options) {
   settings.timeStep = scene.timeStep;
   settings.outputInterval = scene.outputInterval;
   settings.gravity = scene.gravity;
+  settings.continuousCollision = scene.continuousCollision;
   SimulationResult result;
   try {
     result = runSimulation(service, io::initialStates(scene), settings, observers);
@@ -110,6 +141,7 @@ int simulate(const SimulateOptions& options) {
   progress.finish();
   outputs->commit(result);
   if (picture) io::writeFileAtomically(options.picture, picture->svg());
+  reportWarnings(scene, options.scene, result, options.maxSweeps);
   if (showProgress)
     std::fprintf(stderr, "scatter: wrote %s (%lld steps, %lld impulses)\n", options.out.c_str(),
                  static_cast<long long>(result.steps), static_cast<long long>(result.impulses));
