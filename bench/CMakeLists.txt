@@ -43,3 +43,16 @@ target_include_directories(scatter_broadphase_bench PRIVATE ${PROJECT_SOURCE_DIR
 target_link_libraries(scatter_broadphase_bench PRIVATE scatter::scatter fcl
   benchmark::benchmark_main)
 target_compile_options(scatter_broadphase_bench PRIVATE ${SCATTER_WARNINGS})
+
+# Benchmarks of issue 4 item 5 (time-step safety): the tunnelling check's cost per step on a
+# sparse scene against the end-of-step collide, and the continuous check's large steps
+# against the small steps they replace. Rerun: build/bench/scatter_time_step_bench
+#   --benchmark_repetitions=9 --benchmark_enable_random_interleaving=true
+#   --benchmark_report_aggregates_only=true
+add_executable(scatter_time_step_bench
+  poses.cpp
+  time_step_bench.cpp
+)
+target_include_directories(scatter_time_step_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(scatter_time_step_bench PRIVATE scatter::scatter benchmark::benchmark_main)
+target_compile_options(scatter_time_step_bench PRIVATE ${SCATTER_WARNINGS})

@@ -71,44 +71,61 @@ void noteRisks(const std::vector<TunnellingRisk>& risks, double stepStart, TimeS
   }
 }
 
-// The continuous check over one step (SimulationSettings::continuousCollision): advance to the
-// earliest time of impact among the pairs at risk, apply [36] there, repeat over what is left
-// of the step, then finish it. Returns the impulses applied, each reported to the observer at
-// its own time.
-void stepWithImpacts(CollisionService& service, std::vector<BodyState>& states,
-                     const SimulationSettings& settings, double stepStart,
-                     std::vector<TunnellingRisk> risks, SimulationResult& result,
-                     SimulationObserver& observer) {
-  const double dt = settings.timeStep;
-  double elapsed = 0.0;
-  int impacts = 0;
-  for (; impacts < kMaxImpactsPerStep; ++impacts) {
-    const double remaining = dt - elapsed;
-    if (!(remaining > 0.0)) break;
-    if (impacts > 0) risks = tunnellingRisks(service, states, remaining);
-    std::optional<TimeOfImpact> first;
-    for (const TunnellingRisk& r : risks) {
-      auto impact = timeOfImpact(service, r.bodyA, r.bodyB, states[r.bodyA], states[r.bodyB],
-                                 remaining, settings.gravity);
-      if (impact && (!first || impact->time < first->time)) first = std::move(impact);
-    }
-    if (!first) break;
-    advanceAll(service, states, settings.gravity, first->time, result.timeStepSafety);
-    elapsed += first->time;
-    const Contact& c = first->contact;
+// Applies [36] to every pair of `risks` that is within its impact distance now and
+// approaching, in the list's order (by body ids), reporting them as one check at `time`.
+void resolveImpactsNow(CollisionService& service, std::vector<BodyState>& states,
+                       const std::vector<TunnellingRisk>& risks, double time,
+                       SimulationResult& result, SimulationObserver& observer) {
+  CollisionReport report;
+  for (const TunnellingRisk& r : risks) {
+    const Separation now = bodySeparation(service, r.bodyA, r.bodyB, states[r.bodyA], states[r.bodyB]);
+    if (!(now.distance <= impactDistance(service, r.bodyA, r.bodyB))) continue;
+    const Contact& c = now.contact;
     const ContactImpulse applied = resolveContactAtArms(
         states[c.bodyA], service.massProperties(c.bodyA),
         rotationBodyToInertial(states[c.bodyA]).transpose(), states[c.bodyB],
         service.massProperties(c.bodyB), rotationBodyToInertial(states[c.bodyB]).transpose(),
         c.armA, c.armB, c.normalInertial, service.settings().restitution);
     if (!applied.applied) continue;
-    CollisionReport report;
+    report.impulses.push_back({static_cast<int>(report.contacts.size()), c.bodyA, c.bodyB,
+                               applied.approachSpeed, applied.impulse, 0});
     report.contacts.push_back(c);
-    report.impulses.push_back({0, c.bodyA, c.bodyB, applied.approachSpeed, applied.impulse, 0});
-    report.sweeps = 1;
-    ++result.impulses;
-    ++result.timeStepSafety.impactsResolved;
-    observer.onCollisions(stepStart + elapsed, report);
+  }
+  if (report.impulses.empty()) return;
+  report.sweeps = 1;
+  result.impulses += static_cast<std::int64_t>(report.impulses.size());
+  result.timeStepSafety.impactsResolved += static_cast<std::int64_t>(report.impulses.size());
+  observer.onCollisions(time, report);
+}
+
+// The continuous check over one step (SimulationSettings::continuousCollision): pairs at risk
+// already within their impact distance are resolved at once; then everything is advanced to
+// the earliest time of impact among the pairs at risk, every pair at risk then within its
+// impact distance gets [36] (simultaneous impacts in one pass), the risks of what is left of
+// the step are found again, and so on; at most kMaxImpactsPerStep such times a step, then the
+// step is finished plainly.
+void stepWithImpacts(CollisionService& service, std::vector<BodyState>& states,
+                     const SimulationSettings& settings, double stepStart,
+                     std::vector<TunnellingRisk> risks, SimulationResult& result,
+                     SimulationObserver& observer) {
+  const double dt = settings.timeStep;
+  double elapsed = 0.0;
+  resolveImpactsNow(service, states, risks, stepStart, result, observer);
+  int impacts = 0;
+  for (; impacts < kMaxImpactsPerStep; ++impacts) {
+    const double remaining = dt - elapsed;
+    if (!(remaining > 0.0) || risks.empty()) break;
+    std::optional<double> first;
+    for (const TunnellingRisk& r : risks) {
+      const auto impact = timeOfImpact(service, r.bodyA, r.bodyB, states[r.bodyA], states[r.bodyB],
+                                       remaining, settings.gravity);
+      if (impact && (!first || impact->time < *first)) first = impact->time;
+    }
+    if (!first) break;
+    advanceAll(service, states, settings.gravity, *first, result.timeStepSafety);
+    elapsed += *first;
+    resolveImpactsNow(service, states, risks, stepStart + elapsed, result, observer);
+    if (dt - elapsed > 0.0) risks = tunnellingRisks(service, states, dt - elapsed);
   }
   if (impacts == kMaxImpactsPerStep) ++result.timeStepSafety.impactLimitSteps;
   if (dt - elapsed > 0.0) advanceAll(service, states, settings.gravity, dt - elapsed, result.timeStepSafety);

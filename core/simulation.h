@@ -20,15 +20,16 @@ struct SimulationSettings {
   // Time-step safety (core/time_step_safety.h): at the start of every step the pairs at risk
   // of tunnelling are found and counted (SimulationResult::timeStepSafety), unless
   // detectTunnelling is off. With continuousCollision on, each step with pairs at risk is
-  // advanced to the earliest time of impact among them, the impulse of [36] applied to that
-  // pair there, and the rest of the step taken the same way (at most kMaxImpactsPerStep
-  // impacts a step), then the usual end-of-step check runs. A step without risk is the same
-  // single step either way, bit for bit.
+  // advanced to the earliest time of impact among them, the impulse of [36] applied there to
+  // every pair at risk then within its impact distance (simultaneous impacts together), and
+  // the rest of the step taken the same way (at most kMaxImpactsPerStep impact times a step),
+  // then the usual end-of-step check runs. A step without risk is the same single step either
+  // way, bit for bit.
   bool detectTunnelling = true;
   bool continuousCollision = false;
 };
 
-// Impacts the continuous check resolves within one step before it completes the step plainly.
+// Impact times the continuous check takes within one step before it completes it plainly.
 inline constexpr int kMaxImpactsPerStep = 64;
 
 // What the host saw of its time step's limits (docs/stability.md).

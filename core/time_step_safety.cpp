@@ -120,6 +120,11 @@ double bodyReach(const Shape& shape) {
   return shape.boundingSphere.centerBody.norm() + shape.boundingSphere.radius;
 }
 
+double impactDistance(const CollisionService& service, BodyId a, BodyId b) {
+  return kImpactDistanceFraction *
+         std::min(bodyThickness(service.shape(a)), bodyThickness(service.shape(b)));
+}
+
 double bodyThickness(const Shape& shape) {
   return std::min(2.0 * shape.boundingCylinder.radius, shape.boundingCylinder.length);
 }
@@ -188,8 +193,7 @@ std::optional<TimeOfImpact> timeOfImpact(const CollisionService& service, BodyId
                                          const Vec3& gravity) {
   const Shape& shapeA = service.shape(a);
   const Shape& shapeB = service.shape(b);
-  const double tolerance =
-      kImpactDistanceFraction * std::min(bodyThickness(shapeA), bodyThickness(shapeB));
+  const double tolerance = impactDistance(service, a, b);
   const Separation start = bodySeparation(service, a, b, a0, b0);
   if (!(start.distance > tolerance)) return std::nullopt;
 

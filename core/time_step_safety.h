@@ -39,6 +39,9 @@ inline constexpr double kImpactDistanceFraction = 1e-3;
 inline constexpr int kMaxAdvancementIterations = 100;
 
 double bodyReach(const Shape& shape);
+// kImpactDistanceFraction of the thinner body's thickness: where the continuous check takes
+// the contact of the pair (a, b).
+double impactDistance(const CollisionService& service, BodyId a, BodyId b);
 // min over t in [0, dt] of |separation + t relativeVelocity|.
 double closestApproach(const Vec3& separation, const Vec3& relativeVelocity, double dt);
 double bodyThickness(const Shape& shape);

@@ -209,6 +209,35 @@ TEST(TimeStepSafety, WithoutTheCheckTheyPassThroughWithItTheyBounce) {
   EXPECT_NEAR(f[0].positionInertial.x(), -0.53 + 100 * tImpact - 100 * (duration - tImpact), 1e-12);
 }
 
+// 100 pairs meeting at the same instant within one step (more than kMaxImpactsPerStep): all
+// are resolved in one pass at that time, none passes through, and the totals hold.
+TEST(TimeStepSafety, SimultaneousImpactsAllBounce) {
+  CollisionService service;
+  std::vector<BodyState> states;
+  const auto ball = makeChainShape(makeSingleSphere(0.01));
+  for (int p = 0; p < 100; ++p) {
+    const Vec3 lane(0.0, 0.5 * (p % 10), 0.5 * (p / 10));
+    for (double side : {-1.0, 1.0}) {
+      service.addBody(ball, testing::solidSphereMass(1.0 + 0.01 * p, 0.01));
+      states.push_back(moving(lane + Vec3(0.25 * side, 0, 0), Vec3(-100.0 * side, 0, 0)));
+    }
+  }
+  SimulationSettings settings;
+  settings.duration = 0.01;
+  settings.timeStep = 1e-3;
+  settings.continuousCollision = true;
+  SimulationObserver none;
+  const SimulationResult r = runSimulation(service, states, settings, none);
+  EXPECT_EQ(r.impulses, 100);
+  EXPECT_EQ(r.timeStepSafety.impactLimitSteps, 0);
+  for (int p = 0; p < 100; ++p) {
+    EXPECT_LT(r.finalStates[2 * p].positionInertial.x(), r.finalStates[2 * p + 1].positionInertial.x()) << p;
+    EXPECT_NEAR(r.finalStates[2 * p].velocityInertial.x(), -100.0, 1e-9) << p;
+  }
+  EXPECT_NEAR(r.final.energy, r.initial.energy, 1e-12 * r.initial.energy);
+  EXPECT_LE((r.final.linearMomentum - r.initial.linearMomentum).norm(), 1e-12 * 2e4);
+}
+
 // A step without risk is the same step with or without the check, bit for bit.
 TEST(TimeStepSafety, CheckChangesNothingWithoutRisk) {
   PairScene a(1.0, 0.02), b(1.0, 0.02);
