@@ -10,6 +10,7 @@
 //                     thickness (no pair at risk, nothing tunnels), plain host loop;
 //   BM_Run_Continuous dt = 1e-3 s (20 x larger, 0.2 m a step) with continuousCollision on;
 //   BM_Run_LargeSteps dt = 1e-3 s without the check: the pairs pass through (impulses = 0).
+// Price of the extremes fixes in the host integrator: BM_Integrate_Plain / _Refined / _HighSpin.
 // Rerun: build/bench/scatter_time_step_bench --benchmark_repetitions=9
 //   --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "bench/poses.h"
+#include "core/host_integrator.h"
 #include "core/simulation.h"
 #include "core/time_step_safety.h"
 
@@ -119,6 +121,32 @@ void BM_Run_LargeSteps(benchmark::State& state) { run(state, 1e-3, false); }
 BENCHMARK(BM_Run_SmallSteps)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Run_Continuous)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Run_LargeSteps)->Unit(benchmark::kMicrosecond);
+
+// The host integrator's price for the extremes fixes, one body-step each: a well-conditioned
+// body at |w| dt = 0.01 (one RK4 step, plain J), a rod tensor of cond 1e6 (w = J H refined in
+// every stage), and |w| dt = 0.5 (25 substeps).
+void integrate(benchmark::State& state, double condition, double rotationPerStep) {
+  const MassProperties mass = makeMassProperties(1.0, Vec3(1.0 / condition, 1.0, 1.2).asDiagonal().toDenseMatrix());
+  BodyState s;
+  s.omegaBody = Vec3(0.3, 5.0, 0.4);
+  const double dt = rotationPerStep / s.omegaBody.norm();
+  const BodyState initial = s;
+  int k = 0;
+  for (auto _ : state) {
+    if (++k == 1000) {  // keep the motion near its start
+      s = initial;
+      k = 0;
+    }
+    integrateBody(s, mass, Vec3::Zero(), dt);
+    benchmark::DoNotOptimize(s.omegaBody.data());
+  }
+}
+void BM_Integrate_Plain(benchmark::State& state) { integrate(state, 2.0, 0.01); }
+void BM_Integrate_Refined(benchmark::State& state) { integrate(state, 1e6, 0.01); }
+void BM_Integrate_HighSpin(benchmark::State& state) { integrate(state, 2.0, 0.5); }
+BENCHMARK(BM_Integrate_Plain);
+BENCHMARK(BM_Integrate_Refined);
+BENCHMARK(BM_Integrate_HighSpin);
 
 }  // namespace
 }  // namespace scatter::bench
