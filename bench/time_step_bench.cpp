@@ -126,7 +126,7 @@ BENCHMARK(BM_Run_LargeSteps)->Unit(benchmark::kMicrosecond);
 // body at |w| dt = 0.01 (one RK4 step, plain J), a rod tensor of cond 1e6 (w = J H refined in
 // every stage), and |w| dt = 0.5 (25 substeps).
 void integrate(benchmark::State& state, double condition, double rotationPerStep) {
-  const MassProperties mass = makeMassProperties(1.0, Vec3(1.0 / condition, 1.0, 1.2).asDiagonal().toDenseMatrix());
+  const MassProperties mass = makeMassProperties(1.0, Vec3(1.0 / condition, 1.0, 1.0 + 0.5 / condition).asDiagonal().toDenseMatrix());
   BodyState s;
   s.omegaBody = Vec3(0.3, 5.0, 0.4);
   const double dt = rotationPerStep / s.omegaBody.norm();
