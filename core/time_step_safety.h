@@ -77,8 +77,8 @@ struct TimeOfImpact {
 // rate, which bounds how fast d can shrink, so the advanced time never passes the first
 // contact. The rotation part of the rate uses the larger |w| of the start and of the current
 // round (|w| is constant torque-free for axisymmetric bodies). Nullopt when the pair is
-// already within the distance at the start (the static check's business), does not come
-// within it before dt, or the rounds run out.
+// already within the distance at the start (the host resolves such a pair at once: see
+// core/simulation.h), does not come within it before dt, or the rounds run out.
 std::optional<TimeOfImpact> timeOfImpact(const CollisionService& service, BodyId a, BodyId b,
                                          const BodyState& a0, const BodyState& b0, double dt,
                                          const Vec3& gravity);

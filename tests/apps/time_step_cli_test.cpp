@@ -126,4 +126,18 @@ TEST_F(TimeStepCli, SweepBoundIsWarned) {
   EXPECT_NE(r.err.find("resolution loop's bound (1 sweeps)"), std::string::npos) << r.err;
 }
 
+// A sphere spinning at 1e5 rad/s with dt = 1 ms (100 rad a step): beyond the attitude
+// integrator's substeps, warned about, and counted in the summary.
+TEST_F(TimeStepCli, SpinTooFastForTheStepIsWarned) {
+  const std::string scene = R"({"duration": 0.002, "time_step": 0.001, "bodies": [
+    {"name": "top", "geometry": {"type": "sphere", "radius": 0.1}, "mass": 1,
+     "inertia": [0.004, 0.004, 0.004], "angular_velocity": [0, 0, 100000]}]})";
+  const Outcome r = simulate(scene, "--quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("spin too fast for the time step"), std::string::npos) << r.err;
+  const Json s = summary();
+  EXPECT_EQ(s["time_step_safety"]["substep_limit_hits"], 2);
+  EXPECT_NEAR(s["time_step_safety"]["max_rotation_per_step"].get<double>(), 100.0, 1e-9);
+}
+
 }  // namespace

@@ -238,5 +238,30 @@ TEST(RunSimulation, ValidationAndNonFiniteStates) {
   }
 }
 
+// The host's record of its time-step limits: the largest |w| dt, the body steps beyond the
+// attitude integrator's substep limit (a body at 1e5 rad/s with dt = 1 ms: 100 rad a step),
+// and none of it for a calm run.
+TEST(RunSimulation, RecordsTheAttitudeIntegratorsLimits) {
+  CollisionService service;
+  service.addBody(makeChainShape(makeSingleSphere(0.1)), testing::solidSphereMass(1.0, 0.1));
+  service.addBody(makeChainShape(makeSingleSphere(0.1)), testing::solidSphereMass(1.0, 0.1));
+  std::vector<BodyState> states(2);
+  states[1].positionInertial = Vec3(5, 0, 0);
+  states[0].omegaBody = Vec3(0, 0, 1e5);
+  states[1].omegaBody = Vec3(0, 0, 1);
+  SimulationSettings settings;
+  settings.duration = 3e-3;
+  settings.timeStep = 1e-3;
+  SimulationObserver none;
+  const SimulationResult fast = runSimulation(service, states, settings, none);
+  EXPECT_EQ(fast.timeStepSafety.substepLimitHits, 3);
+  EXPECT_NEAR(fast.timeStepSafety.maxRotationPerStep, 100.0, 1e-9);
+  EXPECT_FALSE(fast.timeStepSafety.hasFirstRisk);  // a spinning sphere moves none of its surface
+  states[0].omegaBody = Vec3(0, 0, 1);
+  const SimulationResult calm = runSimulation(service, states, settings, none);
+  EXPECT_EQ(calm.timeStepSafety.substepLimitHits, 0);
+  EXPECT_NEAR(calm.timeStepSafety.maxRotationPerStep, 1e-3, 1e-15);
+}
+
 }  // namespace
 }  // namespace scatter
