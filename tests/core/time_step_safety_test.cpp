@@ -348,6 +348,39 @@ TEST(TimeStepSafety, TimeOfImpactWithAMeshDisc) {
   EXPECT_LE((impact->contact.normalInertial - Vec3(1, 0, 0)).norm(), 1e-6);
 }
 
+// End to end with a mesh: the same ball at 300 m/s at the disc's face, dt = 1 ms. Without the
+// check it is 0.1 m past the disc after one step and never touches it at a step's end; with it
+// the ball rebounds off the face (CR = 1) with momentum and energy conserved.
+TEST(TimeStepSafety, BallBouncesOffAThinMeshDiscOnlyWithTheCheck) {
+  for (bool continuous : {false, true}) {
+    CollisionService service;
+    const MeshBody disc = makeMeshBody(testing::prismMesh(0.1, 1e-3, 32));
+    service.addBody(disc.shape, makeMassProperties(2.0, 2.0 / disc.unitDensity.volume *
+                                                            disc.unitDensity.inertiaAboutCentroid));
+    service.addBody(makeChainShape(makeSingleSphere(0.01)), testing::solidSphereMass(0.1, 0.01));
+    const std::vector<BodyState> states = {moving(Vec3(1, 1, 1), Vec3::Zero()),
+                                           moving(Vec3(1 - 0.2, 1.02, 1), Vec3(300, 0, 0))};
+    SimulationSettings settings;
+    settings.duration = 3e-3;
+    settings.timeStep = 1e-3;
+    settings.continuousCollision = continuous;
+    SimulationObserver none;
+    const SimulationResult r = runSimulation(service, states, settings, none);
+    SCOPED_TRACE(continuous);
+    if (!continuous) {
+      EXPECT_EQ(r.impulses, 0);
+      EXPECT_GT(r.finalStates[1].positionInertial.x(), 1.0);  // through the disc
+      continue;
+    }
+    ASSERT_EQ(r.impulses, 1);
+    EXPECT_LT(r.finalStates[1].positionInertial.x(), 1.0);
+    EXPECT_LT(r.finalStates[1].velocityInertial.x(), 0.0);  // rebounded
+    EXPECT_GT(r.finalStates[0].velocityInertial.x(), 0.0);  // the disc was pushed
+    EXPECT_LE((r.final.linearMomentum - r.initial.linearMomentum).norm(), 1e-12 * 30.0);
+    EXPECT_NEAR(r.final.energy, r.initial.energy, 1e-12 * r.initial.energy);
+  }
+}
+
 // The scene key and its check.
 TEST(TimeStepSafety, SceneKeyContinuousCollision) {
   const std::string body =
