@@ -9,8 +9,8 @@
 namespace scatter {
 
 // Above this condition number of I, J v is refined (inverseInertiaTimes): J alone is then
-// good to about 4e-16 x cond relative (measured, docs/stability.md), i.e. 4e-13 here; every
-// body of revolution with L/r below about 30 stays under it and pays nothing.
+// good to about 4e-16 x cond relative (measured, docs/stability.md), i.e. 4e-13 here. A
+// uniform rod (I3/I1 = L^2 / 6 r^2 + 1/2) stays under it up to L/r = 77 and pays nothing.
 inline constexpr double kRefineInertiaCondition = 1e3;
 
 struct MassProperties {
