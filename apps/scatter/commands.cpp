@@ -66,7 +66,7 @@ void reportWarnings(const io::Scene& scene, const std::string& sceneFile, const 
          " m); use a smaller time_step or set \"continuous_collision\": true");
   if (s.impactLimitSteps > 0)
     warn(std::to_string(s.impactLimitSteps) + " steps used up the continuous check's " +
-         std::to_string(kMaxImpactsPerStep) + " impacts; use a smaller time_step");
+         std::to_string(kMaxImpactsPerStep) + " impact times; use a smaller time_step");
   if (r.sweepLimitHits > 0)
     warn(std::to_string(r.sweepLimitHits) + " collision checks hit the resolution loop's bound (" +
          std::to_string(maxSweeps) + " sweeps): some contacts may still approach");

@@ -238,6 +238,32 @@ TEST(TimeStepSafety, SimultaneousImpactsAllBounce) {
   EXPECT_LE((r.final.linearMomentum - r.initial.linearMomentum).norm(), 1e-12 * 2e4);
 }
 
+// 70 pairs meeting at 70 different instants of one step: the first kMaxImpactsPerStep (64)
+// are resolved, the step is then finished plainly, and the limit is reported.
+TEST(TimeStepSafety, ImpactTimesBeyondTheLimitAreReported) {
+  CollisionService service;
+  std::vector<BodyState> states;
+  const auto ball = makeChainShape(makeSingleSphere(0.01));
+  const double dt = 1e-3;
+  for (int p = 0; p < 70; ++p) {
+    const Vec3 lane(0.0, 0.5 * (p % 10), 0.5 * (p / 10));
+    // Closing at 200 m/s from a gap that takes (p + 1) / 80 of the step.
+    const double halfGap = 0.01 + 0.5 * 200.0 * dt * (p + 1) / 80.0;
+    for (double side : {-1.0, 1.0}) {
+      service.addBody(ball, testing::solidSphereMass(1.0, 0.01));
+      states.push_back(moving(lane + Vec3(halfGap * side, 0, 0), Vec3(-100.0 * side, 0, 0)));
+    }
+  }
+  SimulationSettings settings;
+  settings.duration = dt;
+  settings.timeStep = dt;
+  settings.continuousCollision = true;
+  SimulationObserver none;
+  const SimulationResult r = runSimulation(service, states, settings, none);
+  EXPECT_EQ(r.timeStepSafety.impactLimitSteps, 1);
+  EXPECT_EQ(r.timeStepSafety.impactsResolved, kMaxImpactsPerStep);
+}
+
 // A step without risk is the same step with or without the check, bit for bit.
 TEST(TimeStepSafety, CheckChangesNothingWithoutRisk) {
   PairScene a(1.0, 0.02), b(1.0, 0.02);
