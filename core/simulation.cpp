@@ -1,9 +1,13 @@
 #include "core/simulation.h"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "core/host_integrator.h"
+#include "core/impulse.h"
+#include "core/time_step_safety.h"
 
 namespace scatter {
 
@@ -40,6 +44,93 @@ void checkFinite(std::span<const BodyState> states, double time) {
   }
 }
 
+// Every body by h, noting the attitude integrator's limits.
+void advanceAll(const CollisionService& service, std::vector<BodyState>& states, const Vec3& gravity,
+                double h, TimeStepSafetyStats& stats) {
+  for (int i = 0; i < service.bodyCount(); ++i) {
+    stats.maxRotationPerStep = std::max(stats.maxRotationPerStep, states[i].omegaBody.norm() * h);
+    if (integrateBody(states[i], service.massProperties(i), gravity, h).substepLimitReached)
+      ++stats.substepLimitHits;
+  }
+}
+
+void noteRisks(const std::vector<TunnellingRisk>& risks, double stepStart, TimeStepSafetyStats& stats) {
+  if (risks.empty()) return;
+  ++stats.stepsAtRisk;
+  stats.pairsAtRisk += static_cast<std::int64_t>(risks.size());
+  for (const TunnellingRisk& r : risks) {
+    stats.worstTravelRatio = std::max(stats.worstTravelRatio, r.travel / r.thickness);
+    if (!stats.hasFirstRisk) {
+      stats.hasFirstRisk = true;
+      stats.firstRiskTime = stepStart;
+      stats.firstRiskBodyA = r.bodyA;
+      stats.firstRiskBodyB = r.bodyB;
+      stats.firstRiskTravel = r.travel;
+      stats.firstRiskThickness = r.thickness;
+    }
+  }
+}
+
+// Applies [36] to every pair of `risks` that is within its impact distance now and
+// approaching, in the list's order (by body ids), reporting them as one check at `time`.
+void resolveImpactsNow(CollisionService& service, std::vector<BodyState>& states,
+                       const std::vector<TunnellingRisk>& risks, double time,
+                       SimulationResult& result, SimulationObserver& observer) {
+  CollisionReport report;
+  for (const TunnellingRisk& r : risks) {
+    const Separation now = bodySeparation(service, r.bodyA, r.bodyB, states[r.bodyA], states[r.bodyB]);
+    if (!(now.distance <= impactDistance(service, r.bodyA, r.bodyB))) continue;
+    const Contact& c = now.contact;
+    const ContactImpulse applied = resolveContactAtArms(
+        states[c.bodyA], service.massProperties(c.bodyA),
+        rotationBodyToInertial(states[c.bodyA]).transpose(), states[c.bodyB],
+        service.massProperties(c.bodyB), rotationBodyToInertial(states[c.bodyB]).transpose(),
+        c.armA, c.armB, c.normalInertial, service.settings().restitution);
+    if (!applied.applied) continue;
+    report.impulses.push_back({static_cast<int>(report.contacts.size()), c.bodyA, c.bodyB,
+                               applied.approachSpeed, applied.impulse, 0});
+    report.contacts.push_back(c);
+  }
+  if (report.impulses.empty()) return;
+  report.sweeps = 1;
+  result.impulses += static_cast<std::int64_t>(report.impulses.size());
+  result.timeStepSafety.impactsResolved += static_cast<std::int64_t>(report.impulses.size());
+  observer.onCollisions(time, report);
+}
+
+// The continuous check over one step (SimulationSettings::continuousCollision): pairs at risk
+// already within their impact distance are resolved at once; then everything is advanced to
+// the earliest time of impact among the pairs at risk, every pair at risk then within its
+// impact distance gets [36] (simultaneous impacts in one pass), the risks of what is left of
+// the step are found again, and so on; at most kMaxImpactsPerStep such times a step, then the
+// step is finished plainly.
+void stepWithImpacts(CollisionService& service, std::vector<BodyState>& states,
+                     const SimulationSettings& settings, double stepStart,
+                     std::vector<TunnellingRisk> risks, SimulationResult& result,
+                     SimulationObserver& observer) {
+  const double dt = settings.timeStep;
+  double elapsed = 0.0;
+  resolveImpactsNow(service, states, risks, stepStart, result, observer);
+  int impacts = 0;
+  for (; impacts < kMaxImpactsPerStep; ++impacts) {
+    const double remaining = dt - elapsed;
+    if (!(remaining > 0.0) || risks.empty()) break;
+    std::optional<double> first;
+    for (const TunnellingRisk& r : risks) {
+      const auto impact = timeOfImpact(service, r.bodyA, r.bodyB, states[r.bodyA], states[r.bodyB],
+                                       remaining, settings.gravity);
+      if (impact && (!first || impact->time < *first)) first = impact->time;
+    }
+    if (!first) break;
+    advanceAll(service, states, settings.gravity, *first, result.timeStepSafety);
+    elapsed += *first;
+    resolveImpactsNow(service, states, risks, stepStart + elapsed, result, observer);
+    if (dt - elapsed > 0.0) risks = tunnellingRisks(service, states, dt - elapsed);
+  }
+  if (impacts == kMaxImpactsPerStep) ++result.timeStepSafety.impactLimitSteps;
+  if (dt - elapsed > 0.0) advanceAll(service, states, settings.gravity, dt - elapsed, result.timeStepSafety);
+}
+
 }  // namespace
 
 SimulationResult runSimulation(CollisionService& service, std::vector<BodyState> states,
@@ -70,8 +161,16 @@ SimulationResult runSimulation(CollisionService& service, std::vector<BodyState>
   double nextOutput = interval;
   for (std::int64_t step = 1; step <= result.steps; ++step) {
     const double time = static_cast<double>(step) * settings.timeStep;
-    for (int i = 0; i < service.bodyCount(); ++i)
-      integrateBody(states[i], service.massProperties(i), settings.gravity, settings.timeStep);
+    const double stepStart = static_cast<double>(step - 1) * settings.timeStep;
+    std::vector<TunnellingRisk> risks;
+    if (settings.detectTunnelling || settings.continuousCollision)
+      risks = tunnellingRisks(service, states, settings.timeStep);
+    noteRisks(risks, stepStart, result.timeStepSafety);
+    if (settings.continuousCollision && !risks.empty()) {
+      stepWithImpacts(service, states, settings, stepStart, std::move(risks), result, observer);
+    } else {
+      advanceAll(service, states, settings.gravity, settings.timeStep, result.timeStepSafety);
+    }
     checkFinite(states, time);
     check(time);
     const bool last = step == result.steps;
