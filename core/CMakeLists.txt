@@ -8,6 +8,7 @@ add_library(scatter_core
   mesh_body.cpp
   shape.cpp
   simulation.cpp
+  thread_pool.cpp
 )
 target_link_libraries(scatter_core PUBLIC scatter_geometry)
 target_compile_options(scatter_core PRIVATE ${SCATTER_WARNINGS})

@@ -1,9 +1,12 @@
 #include "core/broadphase.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <cmath>
 #include <limits>
+
+#include "core/thread_pool.h"
 
 namespace scatter {
 namespace {
@@ -25,11 +28,28 @@ std::uint64_t hashCell(std::int64_t x, std::int64_t y, std::int64_t z) {
   return h;
 }
 
+// Symmetric in (a, b): |x| of a difference and a sum do not depend on the order, so a pair
+// gets the same answer from whichever side it is found.
 bool boxesOverlap(const Vec3& ca, double ra, const Vec3& cb, double rb) {
   const double reach = (ra + rb) * (1.0 + kBoxSlack);
   return std::abs(ca.x() - cb.x()) <= reach && std::abs(ca.y() - cb.y()) <= reach &&
          std::abs(ca.z() - cb.z()) <= reach;
 }
+
+BodyPair ordered(int a, int b) { return a < b ? BodyPair{a, b} : BodyPair{b, a}; }
+
+// Blocks of `block` items over [0, n), on the pool when there is one; fn(begin, end, index).
+template <class F>
+void forBlocks(ThreadPool* pool, int n, int block, F&& fn) {
+  const int blocks = (n + block - 1) / block;
+  const auto one = [&](int k) { fn(k * block, std::min(n, (k + 1) * block), k); };
+  if (pool)
+    pool->parallelFor(blocks, one);
+  else
+    for (int k = 0; k < blocks; ++k) one(k);
+}
+
+constexpr int kScanBlock = 16384;  // bodies or cells per block of the parallel passes
 
 }  // namespace
 
@@ -54,142 +74,315 @@ int GridBroadphase::findOrAddCell(std::int64_t x, std::int64_t y, std::int64_t z
   }
 }
 
-std::vector<BodyPair> GridBroadphase::pairs(std::span<const Vec3> centers,
-                                            std::span<const double> radii,
-                                            BroadphaseStats* stats) {
+void GridBroadphase::build(std::span<const Vec3> centers, std::span<const double> radii,
+                           ThreadPool* pool, BroadphaseStats* stats) {
   assert(centers.size() == radii.size());
   const int n = static_cast<int>(centers.size());
-  std::vector<BodyPair> out;
+  centers_ = centers;
+  radii_ = radii;
+  large_.clear();
+  normalChunks_ = 0;
   if (stats) *stats = {};
-  if (n < 2) return out;
+  if (n < 2) return;
+  if (pool && pool->threadCount() < 2) pool = nullptr;
+  const int blocks = (n + kScanBlock - 1) / kScanBlock;
 
-  // Large bodies: radius above kLargeFactor x the median of the finite radii (or non-finite).
-  std::vector<double> finiteRadii;
-  finiteRadii.reserve(n);
-  for (int i = 0; i < n; ++i)
-    if (finite(centers[i], radii[i])) finiteRadii.push_back(radii[i]);
+  // Pass 1: the range of the finite radii. A scene whose radii lie within kLargeFactor of
+  // each other has no large body whatever the median, and skips finding it.
+  struct Range {
+    double rMin = std::numeric_limits<double>::infinity(), rMax = 0.0;
+    int finiteCount = 0;
+  };
+  std::vector<Range> ranges(static_cast<std::size_t>(blocks));
+  forBlocks(pool, n, kScanBlock, [&](int begin, int end, int k) {
+    Range r;
+    for (int i = begin; i < end; ++i)
+      if (finite(centers[i], radii[i])) {
+        r.rMin = std::min(r.rMin, radii[i]);
+        r.rMax = std::max(r.rMax, radii[i]);
+        ++r.finiteCount;
+      }
+    ranges[k] = r;
+  });
+  Range all;
+  for (const Range& r : ranges) {  // min and max are exact: any grouping gives the same
+    all.rMin = std::min(all.rMin, r.rMin);
+    all.rMax = std::max(all.rMax, r.rMax);
+    all.finiteCount += r.finiteCount;
+  }
   double threshold = std::numeric_limits<double>::infinity();
-  if (!finiteRadii.empty()) {
-    auto mid = finiteRadii.begin() + finiteRadii.size() / 2;
-    std::nth_element(finiteRadii.begin(), mid, finiteRadii.end());
+  if (all.finiteCount > 0 && !(all.rMin > 0.0 && all.rMax <= kLargeFactor * all.rMin)) {
+    scratchRadii_.clear();
+    for (int i = 0; i < n; ++i)
+      if (finite(centers[i], radii[i])) scratchRadii_.push_back(radii[i]);
+    auto mid = scratchRadii_.begin() + scratchRadii_.size() / 2;
+    std::nth_element(scratchRadii_.begin(), mid, scratchRadii_.end());
     if (*mid > 0.0) threshold = kLargeFactor * *mid;  // median 0 (points): no body is large
   }
-  large_.clear();
-  cellOf_.assign(n, -1);
-  double rMax = 0.0;
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
-  Vec3 hi = -lo;
-  for (int i = 0; i < n; ++i) {
-    if (!finite(centers[i], radii[i]) || radii[i] > threshold) {
-      large_.push_back(i);
-      continue;
-    }
-    cellOf_[i] = 0;  // normal; its cell comes below
-    rMax = std::max(rMax, radii[i]);
-    lo = lo.cwiseMin(centers[i]);
-    hi = hi.cwiseMax(centers[i]);
-  }
-  const int normalCount = n - static_cast<int>(large_.size());
-  found_.clear();
-  const auto addLargePartners = [&](int a) {
-    for (int b : large_)
-      if (b > a && boxesOverlap(centers[a], radii[a], centers[b], radii[b])) found_.push_back({a, b});
+  const auto isNormal = [&](int i) { return finite(centers[i], radii[i]) && radii[i] <= threshold; };
+
+  // Pass 2: the normal bodies' bounds and largest radius; the large ones listed in id order.
+  struct Bounds {
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+    Vec3 hi = Vec3::Constant(-std::numeric_limits<double>::infinity());
+    double rMax = 0.0;
+    int largeCount = 0;
   };
+  std::vector<Bounds> bounds(static_cast<std::size_t>(blocks));
+  forBlocks(pool, n, kScanBlock, [&](int begin, int end, int k) {
+    Bounds b;
+    for (int i = begin; i < end; ++i) {
+      if (!isNormal(i)) {
+        ++b.largeCount;
+        continue;
+      }
+      b.rMax = std::max(b.rMax, radii[i]);
+      b.lo = b.lo.cwiseMin(centers[i]);
+      b.hi = b.hi.cwiseMax(centers[i]);
+    }
+    bounds[k] = b;
+  });
+  Bounds scene;
+  for (const Bounds& b : bounds) {
+    scene.lo = scene.lo.cwiseMin(b.lo);
+    scene.hi = scene.hi.cwiseMax(b.hi);
+    scene.rMax = std::max(scene.rMax, b.rMax);
+    scene.largeCount += b.largeCount;
+  }
+  if (scene.largeCount > 0)
+    for (int i = 0; i < n; ++i)
+      if (!isNormal(i)) large_.push_back(i);
+  const int normalCount = n - scene.largeCount;
 
   // Cell side: 2 r_max with room for the box slack, plus a few ulps of the scene's extent for
   // the rounding of (c - lo) / h, so centres at most 2 r_max (1 + kBoxSlack) apart always
   // fall in neighbouring cells. A scene of points in one place gets h = 1 (one cell).
-  double h = 0.0;
-  bool dense = false;
   std::int64_t cells = 0;
   if (normalCount > 0) {
-    const double extent = (hi - lo).maxCoeff();
-    h = 2.0 * rMax * (1.0 + 1e-9) + 16.0 * std::numeric_limits<double>::epsilon() * extent;
-    if (!(h > 0.0)) h = 1.0;
-    coords_.resize(3 * static_cast<std::size_t>(n));
-    for (int i = 0; i < n; ++i) {
-      if (cellOf_[i] < 0) continue;
-      // (c - lo) >= 0 and (c - lo) / h <= extent / h < 1 / (16 eps): fits in 64 bits.
-      std::int64_t* k = &coords_[3 * static_cast<std::size_t>(i)];
-      for (int axis = 0; axis < 3; ++axis)
-        k[axis] = static_cast<std::int64_t>((centers[i][axis] - lo[axis]) / h);
-    }
+    const double extent = (scene.hi - scene.lo).maxCoeff();
+    h_ = 2.0 * scene.rMax * (1.0 + 1e-9) + 16.0 * std::numeric_limits<double>::epsilon() * extent;
+    if (!(h_ > 0.0)) h_ = 1.0;
     // Dense grid (an array of cells, a layer of empty ones around) when it has at most
-    // kDenseCellsPerBody cells a body; else a hash table of the occupied cells.
+    // kDenseCellsPerBody cells a body; else a hash table of the occupied cells. (c - lo) / h
+    // <= extent / h < 1 / (16 eps), so cell coordinates fit in 64 bits either way.
     const double limit = kDenseCellsPerBody * static_cast<double>(normalCount) + 64.0;
     double total = 1.0;
-    std::int64_t dims[3];
     for (int axis = 0; axis < 3; ++axis) {
-      dims[axis] = static_cast<std::int64_t>((hi[axis] - lo[axis]) / h) + 3;
-      total *= static_cast<double>(dims[axis]);
+      lo_[axis] = scene.lo[axis];
+      dims_[axis] = static_cast<std::int64_t>((scene.hi[axis] - scene.lo[axis]) / h_) + 3;
+      total *= static_cast<double>(dims_[axis]);
     }
-    dense = total <= limit;
-    if (dense)
-      buildDense(dims, normalCount);
-    else
-      buildHashed(normalCount);
-    cells = dense ? static_cast<std::int64_t>(total) : 0;
-    if (!dense)
+    dense_ = total <= limit;
+    cellOf_.resize(static_cast<std::size_t>(n));
+    sorted_.resize(static_cast<std::size_t>(normalCount));
+    sortedId_.resize(static_cast<std::size_t>(normalCount));
+    sortedCell_.resize(static_cast<std::size_t>(normalCount));
+    if (dense_) {
+      buildDense(pool);
+      cells = static_cast<std::int64_t>(total);
+    } else {
+      buildHashed();
       for (const Cell& c : table_) cells += c.first >= 0;
-
-    // The normal bodies' spheres copied in cell order, so a cell's neighbours are near in
-    // memory; then body by body in that order: the b > a of the 27 cells around a's and the
-    // large bodies.
-    sorted_.resize(normalCount);
-    for (int k = 0; k < normalCount; ++k) {
-      const int i = bodiesByCell_[k];
-      sorted_[k] = {centers[i].x(), centers[i].y(), centers[i].z(), radii[i], i};
     }
-    for (const SortedSphere& sa : sorted_) {
-      const int a = sa.id;
-      const auto scan = [&](int p, int last) {
-        for (; p != last; ++p) {
-          const SortedSphere& sb = sorted_[p];
-          const double reach = (sa.r + sb.r) * (1.0 + kBoxSlack);
-          if (sb.id > a && std::abs(sa.x - sb.x) <= reach && std::abs(sa.y - sb.y) <= reach &&
-              std::abs(sa.z - sb.z) <= reach)
-            found_.push_back({a, sb.id});
-        }
-      };
-      if (dense) {
-        // Rows of three cells (x - 1, x, x + 1) are contiguous, and so are their bodies.
-        const std::int64_t row = dims[0], layer = dims[0] * dims[1];
-        for (std::int64_t dz = -1; dz <= 1; ++dz)
-          for (std::int64_t dy = -1; dy <= 1; ++dy) {
-            const std::int64_t first = cellOf_[a] - 1 + dy * row + dz * layer;
-            scan(cellStart_[first], cellStart_[first + 3]);
-          }
-      } else {
-        const std::int64_t* k = &coords_[3 * static_cast<std::size_t>(a)];
-        for (std::int64_t dx = -1; dx <= 1; ++dx)
-          for (std::int64_t dy = -1; dy <= 1; ++dy)
-            for (std::int64_t dz = -1; dz <= 1; ++dz) {
-              const int s = findCell(k[0] + dx, k[1] + dy, k[2] + dz);
-              if (s < 0) continue;
-              const Cell& c = table_[s];
-              scan(c.first, c.first + c.count);
-            }
-      }
-      addLargePartners(a);
-    }
+    normalChunks_ = (normalCount + kBodiesPerChunk - 1) / kBodiesPerChunk;
   }
-  // A large a meets every b > a.
-  for (int a : large_)
-    for (int b = a + 1; b < n; ++b)
-      if (boxesOverlap(centers[a], radii[a], centers[b], radii[b])) found_.push_back({a, b});
   if (stats) {
     stats->largeBodies = static_cast<int>(large_.size());
-    stats->cellSize = h;
+    stats->cellSize = normalCount > 0 ? h_ : 0.0;
     stats->cells = cells;
-    stats->dense = dense;
+    stats->dense = normalCount > 0 && dense_;
   }
+}
+
+// Counting sort of the normal bodies into the cell array. In parallel the counts and slots are
+// taken with atomic increments, so a cell's bodies land in scheduling order; each cell's few
+// ids are then sorted, which makes the layout (and so every chunk) a function of the input.
+void GridBroadphase::buildDense(ThreadPool* pool) {
+  const int n = static_cast<int>(centers_.size());
+  const std::int64_t total = dims_[0] * dims_[1] * dims_[2];
+  const int cellCount = static_cast<int>(total);
+  cellStart_.resize(static_cast<std::size_t>(total) + 1);
+  forBlocks(pool, cellCount + 1, 4 * kScanBlock, [&](int begin, int end, int) {
+    std::fill(cellStart_.begin() + begin, cellStart_.begin() + end, 0);
+  });
+  const bool atomic = pool != nullptr;
+  const double h = h_, lx = lo_[0], ly = lo_[1], lz = lo_[2];
+  const std::int64_t row = dims_[0], layer = dims_[0] * dims_[1];
+  // cellOf_: the cell of each normal body, -1 for the large ones (large_ is sorted).
+  forBlocks(pool, n, kScanBlock, [&](int begin, int end, int) {
+    auto largeIt = std::lower_bound(large_.begin(), large_.end(), begin);
+    for (int i = begin; i < end; ++i) {
+      if (largeIt != large_.end() && *largeIt == i) {
+        cellOf_[i] = -1;
+        ++largeIt;
+        continue;
+      }
+      const Vec3& c = centers_[i];
+      const std::int64_t kx = static_cast<std::int64_t>((c.x() - lx) / h);
+      const std::int64_t ky = static_cast<std::int64_t>((c.y() - ly) / h);
+      const std::int64_t kz = static_cast<std::int64_t>((c.z() - lz) / h);
+      const int cell = static_cast<int>((kx + 1) + row * (ky + 1) + layer * (kz + 1));
+      cellOf_[i] = cell;
+      if (atomic)
+        std::atomic_ref<int>(cellStart_[cell]).fetch_add(1, std::memory_order_relaxed);
+      else
+        ++cellStart_[cell];
+    }
+  });
+  // Inclusive prefix sums: cellStart_[c] = end of cell c. Blocks summed in parallel, their
+  // offsets in order, then each block shifted.
+  const int scanBlocks = (cellCount + 4 * kScanBlock - 1) / (4 * kScanBlock);
+  std::vector<int> blockSum(static_cast<std::size_t>(scanBlocks) + 1, 0);
+  forBlocks(pool, cellCount, 4 * kScanBlock, [&](int begin, int end, int k) {
+    int sum = 0;
+    for (int c = begin; c < end; ++c) sum = (cellStart_[c] += sum);
+    blockSum[k + 1] = sum;
+  });
+  for (int k = 0; k < scanBlocks; ++k) blockSum[k + 1] += blockSum[k];
+  forBlocks(pool, cellCount, 4 * kScanBlock, [&](int begin, int end, int k) {
+    const int offset = blockSum[k];
+    if (offset != 0)
+      for (int c = begin; c < end; ++c) cellStart_[c] += offset;
+  });
+  cellStart_[cellCount] = blockSum[scanBlocks];
+  // Slots from each cell's end down: afterwards cellStart_[c] is the start of cell c.
+  forBlocks(pool, n, kScanBlock, [&](int begin, int end, int) {
+    for (int i = begin; i < end; ++i) {
+      const int cell = cellOf_[i];
+      if (cell < 0) continue;
+      const int slot = atomic ? std::atomic_ref<int>(cellStart_[cell]).fetch_sub(1, std::memory_order_relaxed) - 1
+                              : --cellStart_[cell];
+      sortedId_[slot] = i;
+    }
+  });
+  // Each cell's ids in increasing order (cells hold a few bodies: insertion sort), then the
+  // spheres copied in that order so that neighbouring cells' bodies are near in memory.
+  forBlocks(pool, cellCount, 4 * kScanBlock, [&](int begin, int end, int) {
+    for (int c = begin; c < end; ++c) {
+      const int first = cellStart_[c], last = cellStart_[c + 1];
+      if (atomic)
+        for (int p = first + 1; p < last; ++p)
+          for (int q = p; q > first && sortedId_[q - 1] > sortedId_[q]; --q)
+            std::swap(sortedId_[q - 1], sortedId_[q]);
+      for (int p = first; p < last; ++p) {
+        const int i = sortedId_[p];
+        sorted_[p] = {centers_[i].x(), centers_[i].y(), centers_[i].z(), radii_[i]};
+        sortedCell_[p] = c;
+      }
+    }
+  });
+}
+
+void GridBroadphase::buildHashed() {
+  const int n = static_cast<int>(centers_.size());
+  const int normalCount = n - static_cast<int>(large_.size());
+  std::size_t size = 16;
+  while (size < 2 * static_cast<std::size_t>(normalCount)) size *= 2;
+  table_.assign(size, Cell{0, 0, 0, -1, 0});
+  auto largeIt = large_.begin();
+  for (int i = 0; i < n; ++i) {
+    if (largeIt != large_.end() && *largeIt == i) {
+      cellOf_[i] = -1;
+      ++largeIt;
+      continue;
+    }
+    std::int64_t k[3];
+    for (int axis = 0; axis < 3; ++axis)
+      k[axis] = static_cast<std::int64_t>((centers_[i][axis] - lo_[axis]) / h_);
+    cellOf_[i] = findOrAddCell(k[0], k[1], k[2]);
+    ++table_[cellOf_[i]].count;
+  }
+  // Counting sort of the normal bodies by table slot; within a cell in increasing id.
+  int next = 0;
+  for (Cell& c : table_) {
+    if (c.first < 0) continue;
+    c.first = next;
+    next += c.count;
+    c.count = 0;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (cellOf_[i] < 0) continue;
+    Cell& c = table_[cellOf_[i]];
+    const int p = c.first + c.count++;
+    sortedId_[p] = i;
+    sorted_[p] = {centers_[i].x(), centers_[i].y(), centers_[i].z(), radii_[i]};
+    sortedCell_[p] = cellOf_[i];
+  }
+}
+
+void GridBroadphase::scanRange(int p, int last, const SortedSphere& sa, int a,
+                               std::vector<BodyPair>& out) const {
+  for (; p < last; ++p) {
+    const SortedSphere& sb = sorted_[p];
+    const double reach = (sa.r + sb.r) * (1.0 + kBoxSlack);
+    if (std::abs(sa.x - sb.x) <= reach && std::abs(sa.y - sb.y) <= reach &&
+        std::abs(sa.z - sb.z) <= reach)
+      out.push_back(ordered(a, sortedId_[p]));
+  }
+}
+
+void GridBroadphase::chunkCandidates(int chunk, std::vector<BodyPair>& out) const {
+  assert(chunk >= 0 && chunk < chunkCount());
+  if (chunk >= normalChunks_) {
+    // A large body against the large bodies after it (against the normal ones: below).
+    const std::size_t j = static_cast<std::size_t>(chunk - normalChunks_);
+    const int a = large_[j];
+    for (std::size_t k = j + 1; k < large_.size(); ++k) {
+      const int b = large_[k];
+      if (boxesOverlap(centers_[a], radii_[a], centers_[b], radii_[b])) out.push_back({a, b});
+    }
+    return;
+  }
+  const int begin = chunk * kBodiesPerChunk;
+  const int end = std::min(static_cast<int>(sorted_.size()), begin + kBodiesPerChunk);
+  const std::int64_t row = dims_[0], layer = dims_[0] * dims_[1];
+  for (int p = begin; p < end; ++p) {
+    const SortedSphere sa = sorted_[p];
+    const int a = sortedId_[p];
+    const int c = sortedCell_[p];
+    if (dense_) {
+      // The forward half of the neighbourhood as 5 contiguous runs: the rest of a's own cell
+      // with the next cell on its row; the row above (3 cells); the three rows of the layer
+      // above (3 cells each).
+      scanRange(p + 1, cellStart_[c + 2], sa, a, out);
+      const auto run = [&](std::int64_t first) {
+        scanRange(cellStart_[first], cellStart_[first + 3], sa, a, out);
+      };
+      run(c - 1 + row);
+      for (std::int64_t dy = -1; dy <= 1; ++dy) run(c - 1 + dy * row + layer);
+    } else {
+      const Cell& own = table_[c];
+      scanRange(p + 1, own.first + own.count, sa, a, out);
+      const auto visit = [&](std::int64_t dx, std::int64_t dy, std::int64_t dz) {
+        const int s = findCell(own.x + dx, own.y + dy, own.z + dz);
+        if (s >= 0) scanRange(table_[s].first, table_[s].first + table_[s].count, sa, a, out);
+      };
+      visit(1, 0, 0);
+      for (std::int64_t dx = -1; dx <= 1; ++dx) visit(dx, 1, 0);
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dx = -1; dx <= 1; ++dx) visit(dx, dy, 1);
+    }
+    const Vec3 ca(sa.x, sa.y, sa.z);
+    for (int b : large_)
+      if (boxesOverlap(ca, sa.r, centers_[b], radii_[b])) out.push_back(ordered(a, b));
+  }
+}
+
+std::vector<BodyPair> GridBroadphase::pairs(std::span<const Vec3> centers,
+                                            std::span<const double> radii,
+                                            BroadphaseStats* stats) {
+  build(centers, radii, nullptr, stats);
+  const int n = static_cast<int>(centers.size());
+  found_.clear();
+  for (int k = 0; k < chunkCount(); ++k) chunkCandidates(k, found_);
 
   // Bucket by a (a counting sort, O(N + pairs)), then sort each bucket by b: (a, b) order
   // without a comparison sort of all the pairs.
+  std::vector<BodyPair> out(found_.size());
+  if (found_.empty()) return out;
   bucketStart_.assign(static_cast<std::size_t>(n) + 1, 0);
   for (const BodyPair& p : found_) ++bucketStart_[p.first + 1];
   for (int a = 0; a < n; ++a) bucketStart_[a + 1] += bucketStart_[a];
-  out.resize(found_.size());
   for (const BodyPair& p : found_) out[bucketStart_[p.first]++] = p;
   // bucketStart_[a] is now the end of a's bucket, the start of a + 1's.
   int begin = 0;
@@ -201,48 +394,12 @@ std::vector<BodyPair> GridBroadphase::pairs(std::span<const Vec3> centers,
   return out;
 }
 
-void GridBroadphase::buildDense(const std::int64_t dims[3], int normalCount) {
-  const std::size_t total = static_cast<std::size_t>(dims[0] * dims[1] * dims[2]);
-  cellStart_.assign(total + 1, 0);
-  const int n = static_cast<int>(cellOf_.size());
-  for (int i = 0; i < n; ++i) {
-    if (cellOf_[i] < 0) continue;
-    const std::int64_t* k = &coords_[3 * static_cast<std::size_t>(i)];
-    cellOf_[i] = static_cast<int>((k[0] + 1) + dims[0] * ((k[1] + 1) + dims[1] * (k[2] + 1)));
-    ++cellStart_[cellOf_[i]];
-  }
-  // Ends by prefix sums, then filled from the top down: starts, and ids increasing in a cell.
-  for (std::size_t c = 1; c <= total; ++c) cellStart_[c] += cellStart_[c - 1];
-  bodiesByCell_.resize(normalCount);
-  for (int i = n - 1; i >= 0; --i)
-    if (cellOf_[i] >= 0) bodiesByCell_[--cellStart_[cellOf_[i]]] = i;
-}
-
-void GridBroadphase::buildHashed(int normalCount) {
-  std::size_t size = 16;
-  while (size < 2 * static_cast<std::size_t>(normalCount)) size *= 2;
-  table_.assign(size, Cell{0, 0, 0, -1, 0});
-  const int n = static_cast<int>(cellOf_.size());
-  for (int i = 0; i < n; ++i) {
-    if (cellOf_[i] < 0) continue;
-    const std::int64_t* k = &coords_[3 * static_cast<std::size_t>(i)];
-    cellOf_[i] = findOrAddCell(k[0], k[1], k[2]);
-    ++table_[cellOf_[i]].count;
-  }
-  // Counting sort of the normal bodies by cell; within a cell in increasing id.
-  int next = 0;
-  for (Cell& c : table_) {
-    if (c.first < 0) continue;
-    c.first = next;
-    next += c.count;
-    c.count = 0;
-  }
-  bodiesByCell_.resize(normalCount);
-  for (int i = 0; i < n; ++i) {
-    if (cellOf_[i] < 0) continue;
-    Cell& c = table_[cellOf_[i]];
-    bodiesByCell_[c.first + c.count++] = i;
-  }
+std::size_t GridBroadphase::scratchBytes() const {
+  return table_.capacity() * sizeof(Cell) + cellStart_.capacity() * sizeof(int) +
+         cellOf_.capacity() * sizeof(int) + large_.capacity() * sizeof(int) +
+         sorted_.capacity() * sizeof(SortedSphere) + sortedId_.capacity() * sizeof(int) +
+         sortedCell_.capacity() * sizeof(int) + scratchRadii_.capacity() * sizeof(double) +
+         found_.capacity() * sizeof(BodyPair) + bucketStart_.capacity() * sizeof(int);
 }
 
 }  // namespace scatter

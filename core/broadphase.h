@@ -1,12 +1,14 @@
-// The broadphase in front of the relative distance test (issue 5, first step): a uniform grid
-// over the bodies' inertial bounding spheres, O(N) for scenes of similar bodies.
+// The broadphase in front of the relative distance test (issue 5): a uniform grid over the
+// bodies' inertial bounding spheres, O(N) for scenes of similar bodies, built and searched on
+// several threads with a result independent of their number.
 //
 // Contract:
 // - Input: one bounding sphere per body (centre, radius; inertial frame, metres), ids 0..N-1.
 // - Output: every pair (a, b), a < b, whose spheres' axis-aligned boxes overlap (touching
-//   counts), each once, sorted by (a, b). A pair whose spheres overlap by relativeDistanceTest
-//   is always among them, even at the last bit (kBoxSlack below). The output is a pure
-//   function of the input: no hash order, no scheduling, reaches it.
+//   counts), each once. A pair whose spheres overlap by relativeDistanceTest is always among
+//   them, even at the last bit (kBoxSlack below). pairs() returns them sorted by (a, b);
+//   chunkCandidates() hands them out in chunks (each pair in exactly one chunk, chunks and
+//   their contents a pure function of the input: no hash order, no scheduling, reaches them).
 // - The candidates are filtered by the box test only, not by the sphere test: that stays the
 //   next stage of the hierarchy (model.md [1]-[2]) and keeps its counters meaningful.
 // - Bodies with a non-finite centre or radius never make a pair unless the box test, done on
@@ -14,13 +16,14 @@
 //
 // How: each 'normal' body goes into one cell by its centre; cells are cubes of side
 // h >= 2 r_max (r_max the largest normal radius), so two normal bodies whose boxes overlap have
-// centres at most h apart on each axis and lie in neighbouring cells: the 27 cells around a
-// body's own are all it searches. Cell coordinates are 64-bit and counted from the scene's
-// lower corner, so a scene 10^7 m from the origin hashes like one at the origin. 'Large'
-// bodies (radius above kLargeFactor x the median) would make every cell big; they are tested
-// against every body instead, O(N) each, which costs little while they are few.
-// Pairs found in cell order are bucketed by a (a counting sort) and each bucket sorted by b, so
-// the output comes out sorted without a comparison sort of all the pairs.
+// centres at most h apart on each axis and lie in neighbouring cells. Each pair of
+// neighbouring cells is searched once, from the lower one: a body looks at the rest of its own
+// cell and the 13 cells of the 'forward' half of its 26 neighbours (dx > 0 on its row; dy > 0
+// in its layer; dz > 0), which a dense grid lays out as 5 contiguous runs of bodies. Cell
+// coordinates are counted from the scene's lower corner, so a scene 10^7 m from the origin
+// hashes like one at the origin. 'Large' bodies (radius above kLargeFactor x the median) would
+// make every cell big; they are tested against every body instead, O(N) each, which costs
+// little while they are few.
 #pragma once
 
 #include <cstdint>
@@ -32,6 +35,8 @@
 #include "geometry/types.h"
 
 namespace scatter {
+
+class ThreadPool;
 
 using BodyPair = std::pair<BodyId, BodyId>;
 
@@ -47,9 +52,9 @@ struct BroadphaseStats {
 // instead of cells sized for it.
 inline constexpr double kLargeFactor = 4.0;
 
-// A dense grid (one array slot per cell, neighbours' bodies contiguous in memory by rows of
-// three cells) when it needs at most this many cells a body; a sparse or far-flung scene gets
-// a hash table of its occupied cells instead (27 lookups a body, about 3x slower measured).
+// A dense grid (one array slot per cell, a row's bodies contiguous in memory) when it needs at
+// most this many cells a body; a sparse or far-flung scene gets a hash table of its occupied
+// cells instead (14 lookups a body, several times slower).
 inline constexpr double kDenseCellsPerBody = 8.0;
 
 // A box test |c_a - c_b|_k <= (r_a + r_b) (1 + kBoxSlack) on each axis k. The slack (2^-40,
@@ -57,36 +62,64 @@ inline constexpr double kDenseCellsPerBody = 8.0;
 // squared, rounded sum passes, so no pair the sphere test accepts is lost at the last bit.
 inline constexpr double kBoxSlack = 0x1p-40;
 
-// The candidate pairs of `centers` and `radii` (same length). Scratch buffers are reused
-// between calls of one object; a call is independent of the previous ones.
+// Normal bodies per chunk of chunkCandidates (in cell order): coarse enough that handing a
+// chunk to a thread costs nothing measurable, fine enough that 2-16 threads share the work
+// of 10^4 bodies evenly.
+inline constexpr int kBodiesPerChunk = 1024;
+
 class GridBroadphase {
  public:
+  // Builds the grid of `centers` and `radii` (same length), on the pool's threads if one is
+  // given. Scratch buffers are reused between builds; a build is independent of the previous.
+  void build(std::span<const Vec3> centers, std::span<const double> radii,
+             ThreadPool* pool = nullptr, BroadphaseStats* stats = nullptr);
+  // After build(): the candidates fall into chunkCount() chunks; chunkCandidates(k, out)
+  // appends chunk k's to `out` (a < b in each pair; order within a chunk unspecified). Safe
+  // to call for different chunks from different threads at once.
+  int chunkCount() const { return normalChunks_ + static_cast<int>(large_.size()); }
+  void chunkCandidates(int chunk, std::vector<BodyPair>& out) const;
+
+  // build() and every chunk, sorted by (a, b): for tests, benchmarks and small scenes.
   std::vector<BodyPair> pairs(std::span<const Vec3> centers, std::span<const double> radii,
                               BroadphaseStats* stats = nullptr);
 
+  // Bytes of scratch held now (capacities), for the memory-per-body figures.
+  std::size_t scratchBytes() const;
+
  private:
-  struct Cell {
+  struct Cell {  // hashed mode: one slot of the open-addressing table
     std::int64_t x, y, z;
-    int first;  // index into bodiesByCell_ once counted; -1: empty slot
+    int first;  // start in the sorted arrays once counted; -1: empty slot
     int count;
+  };
+  struct SortedSphere {
+    double x, y, z, r;
   };
   int findCell(std::int64_t x, std::int64_t y, std::int64_t z) const;
   int findOrAddCell(std::int64_t x, std::int64_t y, std::int64_t z);
-  void buildDense(const std::int64_t dims[3], int normalCount);
-  void buildHashed(int normalCount);
+  void buildDense(ThreadPool* pool);
+  void buildHashed();
+  void scanRange(int first, int last, const SortedSphere& sa, int a,
+                 std::vector<BodyPair>& out) const;
 
-  std::vector<Cell> table_;  // hashed: open addressing, power-of-two size, linear probing
-  std::vector<int> cellStart_;  // dense: bodiesByCell_ range of cell c: [start[c], start[c+1])
-  std::vector<int> cellOf_;  // per body: its cell (dense index or table_ slot), -1 if large
-  std::vector<std::int64_t> coords_;  // per body: 3 cell coordinates
-  std::vector<int> bodiesByCell_;
-  std::vector<int> large_;
-  struct SortedSphere {
-    double x, y, z, r;
-    int id;
-  };
-  std::vector<SortedSphere> sorted_;  // the normal bodies in cell order
-  std::vector<BodyPair> found_;  // in the order found, before bucketing
+  // The input of the last build (spans: the caller keeps them alive until the chunks are done).
+  std::span<const Vec3> centers_;
+  std::span<const double> radii_;
+  double lo_[3] = {0, 0, 0};
+  double h_ = 1.0;
+  std::int64_t dims_[3] = {0, 0, 0};
+  bool dense_ = false;
+  int normalChunks_ = 0;
+
+  std::vector<Cell> table_;       // hashed: power-of-two size, linear probing
+  std::vector<int> cellStart_;    // dense: sorted range of cell c: [start[c], start[c+1])
+  std::vector<int> cellOf_;       // per body: its cell (dense index or table_ slot), -1 if large
+  std::vector<int> large_;        // ids of the large bodies, increasing
+  std::vector<SortedSphere> sorted_;  // the normal bodies' spheres in cell order
+  std::vector<int> sortedId_;     // their ids (increasing within a cell)
+  std::vector<int> sortedCell_;   // their cells
+  std::vector<double> scratchRadii_;
+  std::vector<BodyPair> found_;
   std::vector<int> bucketStart_;
 };
 

@@ -1,6 +1,7 @@
 #include "core/collision_service.h"
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 #include <utility>
 
@@ -8,36 +9,48 @@
 #include "core/element_test.h"
 #include "core/impulse.h"
 #include "core/placement.h"
+#include "core/thread_pool.h"
 #include "geometry/orientation_test.h"
 #include "geometry/relative_distance_test.h"
 
 namespace scatter {
 namespace {
 
-using PairList = std::vector<BodyPair>;
-
-// The grid broadphase (core/broadphase.h) over the bounding spheres: candidate pairs whose
-// spheres' boxes overlap, sorted by (a, b), so everything after it is independent of how the
-// grid visited the pairs.
-PairList broadphasePairs(const std::vector<Placement>& placed) {
-  std::vector<Vec3> centers(placed.size());
-  std::vector<double> radii(placed.size());
-  for (std::size_t i = 0; i < placed.size(); ++i) {
-    centers[i] = placed[i].sphereCenter;
-    radii[i] = placed[i].sphereRadius;
-  }
-  return GridBroadphase().pairs(centers, radii);
-}
-
-PairList allPairs(int n) {
-  PairList pairs;
-  pairs.reserve(static_cast<std::size_t>(n) * (n - 1) / 2);
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) pairs.emplace_back(i, j);
-  return pairs;
-}
+// Bodies per task when computing the bounding spheres, and rows of the all-pairs loop per task
+// when the broadphase is switched off.
+constexpr int kSphereBlock = 8192;
+constexpr int kAllPairsRows = 64;
 
 }  // namespace
+
+// A step's buffers, kept between steps so a step of 10^6 bodies allocates nothing once warm,
+// and the pool of threads. Everything a chunk writes is its own (Chunk k), so the contacts,
+// counters and their merge in chunk order do not depend on which thread ran what.
+struct CollisionService::Scratch {
+  std::unique_ptr<ThreadPool> pool;
+  struct TypeSphere {  // each BodyType's bounding sphere, as the per-body loop needs it
+    Vec3 centerBody;
+    double radius;
+    bool atOrigin;  // centred on the c.g.: the inertial centre is the position, no rotation
+  };
+  std::vector<TypeSphere> typeSpheres;
+  std::vector<Vec3> centers;  // per body: inertial bounding-sphere centre
+  std::vector<double> radii;
+  GridBroadphase grid;
+  struct Chunk {
+    std::vector<BodyPair> candidates;
+    std::vector<Contact> contacts;
+    HierarchyCounters counters;
+  };
+  std::vector<Chunk> chunks;
+  std::vector<int> contactStart;  // counting sort of the contacts by bodyA
+
+  ThreadPool* poolFor(int threads) {
+    if (threads <= 1) return nullptr;
+    if (!pool || pool->threadCount() != threads) pool = std::make_unique<ThreadPool>(threads);
+    return pool.get();
+  }
+};
 
 HierarchyCounters& HierarchyCounters::operator+=(const HierarchyCounters& o) {
   for (auto [mine, theirs] : {std::pair{&broadphase, &o.broadphase},
@@ -54,12 +67,80 @@ CollisionService::CollisionService(CollisionSettings settings) : settings_(setti
   if (!(settings_.restitution >= 0.0 && settings_.restitution <= 1.0))
     throw std::invalid_argument("restitution must be in [0, 1]");
   if (settings_.maxSweeps < 1) throw std::invalid_argument("maxSweeps must be at least 1");
+  setThreads(settings_.threads);
+}
+
+CollisionService::~CollisionService() = default;
+CollisionService::CollisionService(CollisionService&&) noexcept = default;
+CollisionService& CollisionService::operator=(CollisionService&&) noexcept = default;
+
+CollisionService::CollisionService(const CollisionService& o)
+    : settings_(o.settings_),
+      shapes_(o.shapes_),
+      masses_(o.masses_),
+      types_(o.types_),
+      typeOf_(o.typeOf_),
+      shapeIndex_(o.shapeIndex_),
+      massIndex_(o.massIndex_),
+      typeIndex_(o.typeIndex_),
+      totals_(o.totals_) {}
+
+CollisionService& CollisionService::operator=(const CollisionService& o) {
+  if (this != &o) *this = CollisionService(o);
+  return *this;
+}
+
+void CollisionService::setThreads(int threads) {
+  if (threads < 0) throw std::invalid_argument("threads must be >= 0 (0: all cores)");
+  settings_.threads = threads;
+}
+
+CollisionService::Scratch& CollisionService::scratch() const {
+  if (!scratch_) scratch_ = std::make_unique<Scratch>();
+  return *scratch_;
 }
 
 BodyId CollisionService::addBody(std::shared_ptr<const Shape> shape, const MassProperties& mass) {
   if (!shape) throw std::invalid_argument("addBody: null shape");
-  bodies_.push_back({std::move(shape), mass});
-  return static_cast<BodyId>(bodies_.size() - 1);
+  const Shape* key = shape.get();
+  auto [shapeIt, newShape] = shapeIndex_.try_emplace(key, static_cast<std::uint32_t>(shapes_.size()));
+  if (newShape) shapes_.push_back(std::move(shape));
+  // Bit-for-bit equality of the 20 doubles (the struct has no padding): two bodies share an
+  // entry only if nothing downstream could tell them apart.
+  static_assert(sizeof(MassProperties) == 20 * sizeof(double));
+  std::string bytes(sizeof(MassProperties), '\0');
+  std::memcpy(bytes.data(), &mass, sizeof(MassProperties));
+  auto [massIt, newMass] = massIndex_.try_emplace(std::move(bytes), static_cast<std::uint32_t>(masses_.size()));
+  if (newMass) masses_.push_back(mass);
+  const std::uint64_t typeKey = (static_cast<std::uint64_t>(shapeIt->second) << 32) | massIt->second;
+  auto [typeIt, newType] = typeIndex_.try_emplace(typeKey, static_cast<std::uint32_t>(types_.size()));
+  if (newType) types_.push_back({shapeIt->second, massIt->second});
+  typeOf_.push_back(typeIt->second);
+  return static_cast<BodyId>(typeOf_.size() - 1);
+}
+
+ServiceMemory CollisionService::memory() const {
+  ServiceMemory m;
+  m.bodyRecords = typeOf_.capacity() * sizeof(std::uint32_t);
+  // Hash-map nodes counted as key + value + two pointers (next, cached hash) each.
+  m.tables = shapes_.capacity() * sizeof(shapes_[0]) + masses_.capacity() * sizeof(MassProperties) +
+             types_.capacity() * sizeof(BodyType) +
+             shapeIndex_.size() * (sizeof(const Shape*) + 4 + 16) +
+             massIndex_.size() * (sizeof(std::string) + sizeof(MassProperties) + 4 + 16) +
+             typeIndex_.size() * (8 + 4 + 16) +
+             (shapeIndex_.bucket_count() + massIndex_.bucket_count() + typeIndex_.bucket_count()) *
+                 sizeof(void*);
+  if (scratch_) {
+    const Scratch& s = *scratch_;
+    m.stepScratch = s.typeSpheres.capacity() * sizeof(Scratch::TypeSphere) +
+                    s.centers.capacity() * sizeof(Vec3) + s.radii.capacity() * sizeof(double) +
+                    s.grid.scratchBytes() + s.chunks.capacity() * sizeof(Scratch::Chunk) +
+                    s.contactStart.capacity() * sizeof(int);
+    for (const Scratch::Chunk& c : s.chunks)
+      m.stepScratch += c.candidates.capacity() * sizeof(BodyPair) +
+                       c.contacts.capacity() * sizeof(Contact);
+  }
+  return m;
 }
 
 std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> states,
@@ -68,42 +149,115 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
   if (static_cast<int>(states.size()) != n)
     throw std::invalid_argument("findContacts: one state per registered body expected");
   const HierarchySwitches& on = settings_.switches;
+  Scratch& s = scratch();
+  ThreadPool* pool = s.poolFor(resolvedThreadCount(settings_.threads));
+  const auto parallel = [&](int count, const std::function<void(int)>& task) {
+    if (pool)
+      pool->parallelFor(count, task);
+    else
+      for (int k = 0; k < count; ++k) task(k);
+  };
 
-  std::vector<Placement> placed(n);
-  for (int i = 0; i < n; ++i) placed[i] = placeBody(*bodies_[i].shape, states[i]);
+  // Stage 1's data for every body: the inertial bounding sphere [1]. The rest of a body's
+  // placement (rotation, cylinder, chain axis) is formed only for pairs that pass it.
+  s.typeSpheres.resize(types_.size());
+  for (std::size_t t = 0; t < types_.size(); ++t) {
+    const BoundingSphere& b = shapes_[types_[t].shape]->boundingSphere;
+    s.typeSpheres[t] = {b.centerBody, b.radius, b.centerBody.isZero(0.0)};
+  }
+  s.centers.resize(static_cast<std::size_t>(n));
+  s.radii.resize(static_cast<std::size_t>(n));
+  parallel((n + kSphereBlock - 1) / kSphereBlock, [&](int k) {
+    const int end = std::min(n, (k + 1) * kSphereBlock);
+    for (int i = k * kSphereBlock; i < end; ++i) {
+      const Scratch::TypeSphere& t = s.typeSpheres[typeOf_[i]];
+      // As placeBody forms it: position + b^T c_body.
+      s.centers[i] = t.atOrigin ? states[i].positionInertial
+                                : Vec3(states[i].positionInertial +
+                                       rotationBodyToInertial(states[i]) * t.centerBody);
+      s.radii[i] = t.radius;
+    }
+  });
 
+  int chunkCount = 0;
+  if (on.broadphase) {
+    s.grid.build(s.centers, s.radii, pool);
+    chunkCount = s.grid.chunkCount();
+  } else {
+    chunkCount = (n + kAllPairsRows - 1) / kAllPairsRows;
+  }
+  if (static_cast<int>(s.chunks.size()) < chunkCount) s.chunks.resize(chunkCount);
+
+  parallel(chunkCount, [&](int k) {
+    Scratch::Chunk& chunk = s.chunks[k];
+    chunk.candidates.clear();
+    chunk.contacts.clear();
+    HierarchyCounters& counters = chunk.counters;
+    counters = {};
+    if (on.broadphase) {
+      s.grid.chunkCandidates(k, chunk.candidates);
+    } else {
+      const int end = std::min(n, (k + 1) * kAllPairsRows);
+      for (int i = k * kAllPairsRows; i < end; ++i)
+        for (int j = i + 1; j < n; ++j) chunk.candidates.emplace_back(i, j);
+    }
+    counters.broadphase.pairsPassed = chunk.candidates.size();
+    for (const auto& [i, j] : chunk.candidates) {
+      if (on.relativeDistanceTest) {
+        ++counters.relativeDistance.pairsIn;
+        if (!relativeDistanceTest(s.centers[i], s.radii[i], s.centers[j], s.radii[j])) continue;
+        ++counters.relativeDistance.pairsPassed;
+      }
+      const Shape& shapeA = *shapes_[types_[typeOf_[i]].shape];
+      const Shape& shapeB = *shapes_[types_[typeOf_[j]].shape];
+      const Placement a = placeBody(shapeA, states[i]);
+      const Placement b = placeBody(shapeB, states[j]);
+      if (on.orientationTest && !(shapeA.isCentredSphere && shapeB.isCentredSphere)) {
+        ++counters.orientation.pairsIn;
+        if (!orientationTest(a.cylinder, b.cylinder)) continue;
+        ++counters.orientation.pairsPassed;
+      }
+      ++counters.element.pairsIn;
+      const auto element = elementTest(shapeA, a, states[i], shapeB, b, states[j]);
+      if (!element) continue;
+      ++counters.element.pairsPassed;
+      // Arms [24] from B's placement: exact differences of nearby positions, never of the
+      // far-from-origin point (see Contact::armA).
+      const Vec3 fromB = element->pointFromB + (b.elementOrigin - states[j].positionInertial);
+      const Vec3 bToA = states[j].positionInertial - states[i].positionInertial;
+      chunk.contacts.push_back({i, j, element->point, element->normal, element->depth,
+                                element->touchingPairs, fromB + bToA, fromB});
+    }
+  });
+
+  // Merge: counters summed (integers: any order gives the same), contacts put in (bodyA,
+  // bodyB) order by a counting sort on bodyA and an insertion sort of each (short) bucket by
+  // bodyB. Every pair is found once, so that order is total and the list is the same whatever
+  // the chunking and the threads.
   HierarchyCounters counters;
-  const PairList pairs = on.broadphase ? broadphasePairs(placed) : allPairs(n);
+  std::size_t contactCount = 0;
+  for (int k = 0; k < chunkCount; ++k) {
+    counters += s.chunks[k].counters;
+    contactCount += s.chunks[k].contacts.size();
+  }
   counters.broadphase.pairsIn = static_cast<std::uint64_t>(n) * (n > 0 ? n - 1 : 0) / 2;
-  counters.broadphase.pairsPassed = pairs.size();
-
-  std::vector<Contact> contacts;
-  for (const auto& [i, j] : pairs) {
-    const Placement& a = placed[i];
-    const Placement& b = placed[j];
-    if (on.relativeDistanceTest) {
-      ++counters.relativeDistance.pairsIn;
-      if (!relativeDistanceTest(a.sphereCenter, a.sphereRadius, b.sphereCenter, b.sphereRadius))
-        continue;
-      ++counters.relativeDistance.pairsPassed;
+  std::vector<Contact> contacts(contactCount);
+  if (contactCount > 0) {
+    s.contactStart.assign(static_cast<std::size_t>(n) + 1, 0);
+    for (int k = 0; k < chunkCount; ++k)
+      for (const Contact& c : s.chunks[k].contacts) ++s.contactStart[c.bodyA + 1];
+    for (int a = 0; a < n; ++a) s.contactStart[a + 1] += s.contactStart[a];
+    for (int k = 0; k < chunkCount; ++k)
+      for (const Contact& c : s.chunks[k].contacts) contacts[s.contactStart[c.bodyA]++] = c;
+    // contactStart[a] is now the end of a's bucket.
+    int begin = 0;
+    for (int a = 0; a < n; ++a) {
+      const int end = s.contactStart[a];
+      for (int p = begin + 1; p < end; ++p)
+        for (int q = p; q > begin && contacts[q - 1].bodyB > contacts[q].bodyB; --q)
+          std::swap(contacts[q - 1], contacts[q]);
+      begin = end;
     }
-    const Shape& shapeA = *bodies_[i].shape;
-    const Shape& shapeB = *bodies_[j].shape;
-    if (on.orientationTest && !(shapeA.isCentredSphere && shapeB.isCentredSphere)) {
-      ++counters.orientation.pairsIn;
-      if (!orientationTest(a.cylinder, b.cylinder)) continue;
-      ++counters.orientation.pairsPassed;
-    }
-    ++counters.element.pairsIn;
-    const auto element = elementTest(shapeA, a, states[i], shapeB, b, states[j]);
-    if (!element) continue;
-    ++counters.element.pairsPassed;
-    // Arms [24] from B's placement: exact differences of nearby positions, never of the
-    // far-from-origin point (see Contact::armA).
-    const Vec3 fromB = element->pointFromB + (b.elementOrigin - states[j].positionInertial);
-    const Vec3 bToA = states[j].positionInertial - states[i].positionInertial;
-    contacts.push_back({i, j, element->point, element->normal, element->depth,
-                        element->touchingPairs, fromB + bToA, fromB});
   }
   if (countersOut) *countersOut = counters;
   return contacts;
@@ -130,8 +284,8 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
     for (std::size_t k = 0; k < report.contacts.size(); ++k) {
       const Contact& c = report.contacts[k];
       const ContactImpulse r = resolveContactAtArms(
-          states[c.bodyA], bodies_[c.bodyA].mass, dcm[k].a, states[c.bodyB],
-          bodies_[c.bodyB].mass, dcm[k].b, c.armA, c.armB, c.normalInertial,
+          states[c.bodyA], massProperties(c.bodyA), dcm[k].a, states[c.bodyB],
+          massProperties(c.bodyB), dcm[k].b, c.armA, c.armB, c.normalInertial,
           settings_.restitution);
       if (!r.applied) continue;
       anyApplied = true;
@@ -145,7 +299,7 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   for (std::size_t k = 0; k < report.contacts.size(); ++k) {
     const Contact& c = report.contacts[k];
     BodyState a = states[c.bodyA], b = states[c.bodyB];
-    if (resolveContactAtArms(a, bodies_[c.bodyA].mass, dcm[k].a, b, bodies_[c.bodyB].mass,
+    if (resolveContactAtArms(a, massProperties(c.bodyA), dcm[k].a, b, massProperties(c.bodyB),
                              dcm[k].b, c.armA, c.armB, c.normalInertial, settings_.restitution)
             .applied) {
       report.sweepLimitReached = true;

@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "core/body_state.h"
@@ -50,6 +52,11 @@ struct CollisionSettings {
   // jammed cluster from looping on, and CollisionReport says when it was reached.
   int maxSweeps = 1000;
   HierarchySwitches switches;
+  // Threads for the pair tests (broadphase, both prefilters, element tests; issue 5). 1 by
+  // default: a host program usually has its own threads, and must ask for more. 0: the
+  // hardware's concurrency. Results are the same bits for any count (contacts are put in
+  // (bodyA, bodyB) order before resolution, which stays on one thread).
+  int threads = 1;
 };
 
 struct CollisionReport {
@@ -60,23 +67,51 @@ struct CollisionReport {
   HierarchyCounters counters;      // of this call
 };
 
+// Per-body bytes the service holds, for the memory figures of issue 5 (capacities, so what is
+// reserved counts). The host's BodyState array is not included.
+struct ServiceMemory {
+  std::size_t bodyRecords = 0;  // the per-body index into the interned (shape, mass) table
+  std::size_t tables = 0;       // the interned shapes' pointers and mass properties (not the
+                                // shapes' own geometry, which the host shares with the service)
+  std::size_t stepScratch = 0;  // buffers of a step, kept between steps (sphere centres, grid,
+                                // candidates, contacts)
+  std::size_t total() const { return bodyRecords + tables + stepScratch; }
+};
+
 class CollisionService {
  public:
-  // Throws std::invalid_argument for a restitution outside [0, 1] or maxSweeps < 1.
+  // Throws std::invalid_argument for a restitution outside [0, 1], maxSweeps < 1 or
+  // threads < 0.
   explicit CollisionService(CollisionSettings settings = {});
+  ~CollisionService();
+  // A copy has the same bodies and settings, and its own (empty) scratch and threads.
+  CollisionService(const CollisionService& other);
+  CollisionService& operator=(const CollisionService& other);
+  CollisionService(CollisionService&&) noexcept;
+  CollisionService& operator=(CollisionService&&) noexcept;
 
   // Registers a body; ids are 0, 1, 2, ... in registration order and index the state spans.
+  // Bodies with the same shape pointer and the same mass properties (bit for bit) share one
+  // entry of an interned table, so a body costs a 4-byte index (issue 5, memory).
   BodyId addBody(std::shared_ptr<const Shape> shape, const MassProperties& mass);
   // Room for `count` bodies, so a large scene holds exactly what it registers.
-  void reserveBodies(int count) { bodies_.reserve(static_cast<std::size_t>(count)); }
-  int bodyCount() const { return static_cast<int>(bodies_.size()); }
-  const Shape& shape(BodyId id) const { return *bodies_[id].shape; }
-  const MassProperties& massProperties(BodyId id) const { return bodies_[id].mass; }
+  void reserveBodies(int count) { typeOf_.reserve(static_cast<std::size_t>(count)); }
+  int bodyCount() const { return static_cast<int>(typeOf_.size()); }
+  const Shape& shape(BodyId id) const { return *shapes_[types_[typeOf_[id]].shape]; }
+  const MassProperties& massProperties(BodyId id) const {
+    return masses_[types_[typeOf_[id]].mass];
+  }
+  // Distinct (shape, mass properties) pairs registered.
+  int bodyTypeCount() const { return static_cast<int>(types_.size()); }
 
   const CollisionSettings& settings() const { return settings_; }
   void setSwitches(const HierarchySwitches& switches) { settings_.switches = switches; }
+  // Throws std::invalid_argument for threads < 0.
+  void setThreads(int threads);
 
-  // The contacts at these poses, without resolving them. states.size() == bodyCount().
+  // The contacts at these poses, without resolving them, in (bodyA, bodyB) order.
+  // states.size() == bodyCount(). Uses the service's scratch buffers: one call at a time per
+  // service (several services may run at once).
   std::vector<Contact> findContacts(std::span<const BodyState> states,
                                     HierarchyCounters* counters = nullptr) const;
 
@@ -86,14 +121,28 @@ class CollisionService {
   // Totals over every collide() call since construction.
   const HierarchyCounters& totalCounters() const { return totals_; }
 
+  // What the service holds now (after a step it includes that step's kept scratch).
+  ServiceMemory memory() const;
+
  private:
-  struct Body {
-    std::shared_ptr<const Shape> shape;
-    MassProperties mass;
+  struct BodyType {
+    std::uint32_t shape;  // into shapes_
+    std::uint32_t mass;   // into masses_
   };
+  struct Scratch;  // a step's buffers and the thread pool (collision_service.cpp)
+  Scratch& scratch() const;
+
   CollisionSettings settings_;
-  std::vector<Body> bodies_;
+  std::vector<std::shared_ptr<const Shape>> shapes_;
+  std::vector<MassProperties> masses_;
+  std::vector<BodyType> types_;
+  std::vector<std::uint32_t> typeOf_;  // per body: its BodyType
+  // Interning: shape pointer, mass properties' bytes and (shape, mass) to their indices.
+  std::unordered_map<const Shape*, std::uint32_t> shapeIndex_;
+  std::unordered_map<std::string, std::uint32_t> massIndex_;
+  std::unordered_map<std::uint64_t, std::uint32_t> typeIndex_;
   HierarchyCounters totals_;
+  mutable std::unique_ptr<Scratch> scratch_;
 };
 
 // A service that also owns the states: for hosts that hand the state over once and read it

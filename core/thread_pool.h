@@ -1,0 +1,58 @@
+// A fixed pool of worker threads for the collision service's parallel loops (issue 5).
+//
+// Contract: parallelFor(count, task) calls task(k) once for every k in [0, count), spread over
+// the pool's threads (the calling thread is one of them), and returns when all have returned.
+// Which thread runs which k is up to scheduling, so a task must write only to its own k's
+// output: the callers make results a function of k alone, and combine them in k order, which
+// is what keeps the service's results identical for any thread count. If tasks throw, the
+// exception of the lowest k is rethrown (the others are dropped), again independent of
+// scheduling. One parallelFor at a time per pool (the service calls it from one thread).
+//
+// std::thread rather than OpenMP: no compiler flag or runtime for a host program to match,
+// and workers that sleep on a condition variable between steps instead of spinning.
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace scatter {
+
+class ThreadPool {
+ public:
+  // threads >= 1: threads - 1 workers are started; the caller of parallelFor is the last one.
+  explicit ThreadPool(int threads);
+  ~ThreadPool();
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+
+  int threadCount() const { return static_cast<int>(workers_.size()) + 1; }
+  void parallelFor(int count, const std::function<void(int)>& task);
+
+ private:
+  void workerLoop();
+  void runTasks();
+
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  std::uint64_t generation_ = 0;  // bumped for every parallelFor
+  bool stopping_ = false;
+  int busyWorkers_ = 0;
+  // The current job (valid while busyWorkers_ > 0 or the caller runs it).
+  const std::function<void(int)>* task_ = nullptr;
+  int count_ = 0;
+  int next_ = 0;  // next k to hand out (under mutex_ in batches: see runTasks)
+  int failedAt_ = -1;
+  std::exception_ptr failure_;
+};
+
+// The thread count a CollisionSettings::threads value asks for: itself if >= 1, the
+// hardware's concurrency (at least 1) for 0.
+int resolvedThreadCount(int threads);
+
+}  // namespace scatter
