@@ -43,3 +43,28 @@ target_include_directories(scatter_broadphase_bench PRIVATE ${PROJECT_SOURCE_DIR
 target_link_libraries(scatter_broadphase_bench PRIVATE scatter::scatter fcl
   benchmark::benchmark_main)
 target_compile_options(scatter_broadphase_bench PRIVATE ${SCATTER_WARNINGS})
+
+# Benchmarks of issue 5 (scale): a whole collision step at N = 10^3 .. 10^6, spheres and
+# 12-sphere chains, scatter on 1 and 2 threads against FCL's DynamicAABBTree managers and
+# Bullet's btCollisionWorld (double-precision libraries, benchmark only: built with the Bullet
+# peer when libbullet-dev is installed), and the service's share of a host step.
+# Run them all, with the plot: scripts/bench-scale (see docs/performance.md).
+add_executable(scatter_scale_bench
+  poses.cpp
+  scale_scene.cpp
+  scale_bench.cpp
+)
+target_include_directories(scatter_scale_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(scatter_scale_bench PRIVATE scatter::scatter fcl benchmark::benchmark_main)
+target_compile_options(scatter_scale_bench PRIVATE ${SCATTER_WARNINGS})
+find_package(Bullet QUIET)
+find_path(SCATTER_BULLET_INCLUDE btBulletCollisionCommon.h PATH_SUFFIXES bullet)
+find_library(SCATTER_BULLET_COLLISION BulletCollision-float64)
+find_library(SCATTER_BULLET_MATH LinearMath-float64)
+if(BULLET_FOUND AND SCATTER_BULLET_INCLUDE AND SCATTER_BULLET_COLLISION AND SCATTER_BULLET_MATH)
+  target_include_directories(scatter_scale_bench SYSTEM PRIVATE ${SCATTER_BULLET_INCLUDE})
+  target_compile_definitions(scatter_scale_bench PRIVATE SCATTER_HAVE_BULLET BT_USE_DOUBLE_PRECISION)
+  target_link_libraries(scatter_scale_bench PRIVATE ${SCATTER_BULLET_COLLISION} ${SCATTER_BULLET_MATH})
+else()
+  message(STATUS "Bullet (libbullet-dev, -float64 libraries) not found: no Bullet peer in scatter_scale_bench")
+endif()

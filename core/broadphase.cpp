@@ -36,8 +36,6 @@ bool boxesOverlap(const Vec3& ca, double ra, const Vec3& cb, double rb) {
          std::abs(ca.z() - cb.z()) <= reach;
 }
 
-BodyPair ordered(int a, int b) { return a < b ? BodyPair{a, b} : BodyPair{b, a}; }
-
 // Blocks of `block` items over [0, n), on the pool when there is one; fn(begin, end, index).
 template <class F>
 void forBlocks(ThreadPool* pool, int n, int block, F&& fn) {
@@ -167,10 +165,24 @@ void GridBroadphase::build(std::span<const Vec3> centers, std::span<const double
     // <= extent / h < 1 / (16 eps), so cell coordinates fit in 64 bits either way.
     const double limit = kDenseCellsPerBody * static_cast<double>(normalCount) + 64.0;
     double total = 1.0;
-    for (int axis = 0; axis < 3; ++axis) {
-      lo_[axis] = scene.lo[axis];
-      dims_[axis] = static_cast<std::int64_t>((scene.hi[axis] - scene.lo[axis]) / h_) + 3;
-      total *= static_cast<double>(dims_[axis]);
+    const auto layOut = [&] {
+      total = 1.0;
+      for (int axis = 0; axis < 3; ++axis) {
+        lo_[axis] = scene.lo[axis];
+        dims_[axis] = static_cast<std::int64_t>((scene.hi[axis] - scene.lo[axis]) / h_) + 3;
+        total *= static_cast<double>(dims_[axis]);
+      }
+    };
+    layOut();
+    // A scene just over the limit (equal spheres at 0.5 neighbours need 8.4 cells a body at
+    // h = 2 r) gets cells a little larger instead of the hash table: up to kMaxCellGrowth on
+    // the side, each body scans a little more, which costs far less than 14 hash lookups.
+    const double h0 = h_;
+    for (int tries = 0; total > limit && tries < 4; ++tries) {
+      const double grow = std::cbrt(total / limit) * 1.01;
+      if (h_ * grow > kMaxCellGrowth * h0) break;
+      h_ *= grow;
+      layOut();
     }
     dense_ = total <= limit;
     cellOf_.resize(static_cast<std::size_t>(n));
@@ -310,15 +322,21 @@ void GridBroadphase::buildHashed() {
   }
 }
 
-void GridBroadphase::scanRange(int p, int last, const SortedSphere& sa, int a,
-                               std::vector<BodyPair>& out) const {
+// Written without a branch on the test: a slot is filled for every body of the run and kept
+// only if the boxes overlap (the runs are short and the outcome unpredictable, so a branch
+// would mispredict about once a run). `slot` has room for the whole run.
+BodyPair* GridBroadphase::scanRange(int p, int last, const SortedSphere& sa, int a,
+                                    BodyPair* slot) const {
   for (; p < last; ++p) {
     const SortedSphere& sb = sorted_[p];
     const double reach = (sa.r + sb.r) * (1.0 + kBoxSlack);
-    if (std::abs(sa.x - sb.x) <= reach && std::abs(sa.y - sb.y) <= reach &&
-        std::abs(sa.z - sb.z) <= reach)
-      out.push_back(ordered(a, sortedId_[p]));
+    const bool overlap = (std::abs(sa.x - sb.x) <= reach) & (std::abs(sa.y - sb.y) <= reach) &
+                         (std::abs(sa.z - sb.z) <= reach);
+    const int b = sortedId_[p];
+    *slot = a < b ? BodyPair{a, b} : BodyPair{b, a};
+    slot += overlap;
   }
+  return slot;
 }
 
 void GridBroadphase::chunkCandidates(int chunk, std::vector<BodyPair>& out) const {
@@ -336,6 +354,13 @@ void GridBroadphase::chunkCandidates(int chunk, std::vector<BodyPair>& out) cons
   const int begin = chunk * kBodiesPerChunk;
   const int end = std::min(static_cast<int>(sorted_.size()), begin + kBodiesPerChunk);
   const std::int64_t row = dims_[0], layer = dims_[0] * dims_[1];
+  // `out` is grown ahead in large steps and cut back to `used` at the end, so a body's runs
+  // are written through a pointer without a size check each.
+  std::size_t used = out.size();
+  const auto room = [&](std::size_t needed) -> BodyPair* {
+    if (out.size() < used + needed) out.resize(std::max(2 * out.size(), used + needed + 256));
+    return out.data() + used;
+  };
   for (int p = begin; p < end; ++p) {
     const SortedSphere sa = sorted_[p];
     const int a = sortedId_[p];
@@ -344,28 +369,48 @@ void GridBroadphase::chunkCandidates(int chunk, std::vector<BodyPair>& out) cons
       // The forward half of the neighbourhood as 5 contiguous runs: the rest of a's own cell
       // with the next cell on its row; the row above (3 cells); the three rows of the layer
       // above (3 cells each).
-      scanRange(p + 1, cellStart_[c + 2], sa, a, out);
-      const auto run = [&](std::int64_t first) {
-        scanRange(cellStart_[first], cellStart_[first + 3], sa, a, out);
-      };
-      run(c - 1 + row);
-      for (std::int64_t dy = -1; dy <= 1; ++dy) run(c - 1 + dy * row + layer);
+      const int* start = cellStart_.data();
+      const std::int64_t r1 = c - 1 + row, r2 = c - 1 - row + layer, r3 = c - 1 + layer,
+                         r4 = c - 1 + row + layer;
+      const std::size_t length = static_cast<std::size_t>(
+          (start[c + 2] - (p + 1)) + (start[r1 + 3] - start[r1]) + (start[r2 + 3] - start[r2]) +
+          (start[r3 + 3] - start[r3]) + (start[r4 + 3] - start[r4]));
+      BodyPair* slot = room(length);
+      BodyPair* const first = slot;
+      slot = scanRange(p + 1, start[c + 2], sa, a, slot);
+      slot = scanRange(start[r1], start[r1 + 3], sa, a, slot);
+      slot = scanRange(start[r2], start[r2 + 3], sa, a, slot);
+      slot = scanRange(start[r3], start[r3 + 3], sa, a, slot);
+      slot = scanRange(start[r4], start[r4 + 3], sa, a, slot);
+      used += static_cast<std::size_t>(slot - first);
     } else {
       const Cell& own = table_[c];
-      scanRange(p + 1, own.first + own.count, sa, a, out);
-      const auto visit = [&](std::int64_t dx, std::int64_t dy, std::int64_t dz) {
-        const int s = findCell(own.x + dx, own.y + dy, own.z + dz);
-        if (s >= 0) scanRange(table_[s].first, table_[s].first + table_[s].count, sa, a, out);
+      const auto visit = [&](int first, int last) {
+        if (first >= last) return;
+        BodyPair* slot = room(static_cast<std::size_t>(last - first));
+        used += static_cast<std::size_t>(scanRange(first, last, sa, a, slot) - slot);
       };
-      visit(1, 0, 0);
-      for (std::int64_t dx = -1; dx <= 1; ++dx) visit(dx, 1, 0);
+      visit(p + 1, own.first + own.count);
+      const auto cell = [&](std::int64_t dx, std::int64_t dy, std::int64_t dz) {
+        const int s = findCell(own.x + dx, own.y + dy, own.z + dz);
+        if (s >= 0) visit(table_[s].first, table_[s].first + table_[s].count);
+      };
+      cell(1, 0, 0);
+      for (std::int64_t dx = -1; dx <= 1; ++dx) cell(dx, 1, 0);
       for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dx = -1; dx <= 1; ++dx) visit(dx, dy, 1);
+        for (std::int64_t dx = -1; dx <= 1; ++dx) cell(dx, dy, 1);
     }
-    const Vec3 ca(sa.x, sa.y, sa.z);
-    for (int b : large_)
-      if (boxesOverlap(ca, sa.r, centers_[b], radii_[b])) out.push_back(ordered(a, b));
+    if (!large_.empty()) {
+      BodyPair* slot = room(large_.size());
+      const Vec3 ca(sa.x, sa.y, sa.z);
+      for (int b : large_) {
+        *slot = a < b ? BodyPair{a, b} : BodyPair{b, a};
+        slot += boxesOverlap(ca, sa.r, centers_[b], radii_[b]);
+      }
+      used = static_cast<std::size_t>(slot - out.data());
+    }
   }
+  out.resize(used);
 }
 
 std::vector<BodyPair> GridBroadphase::pairs(std::span<const Vec3> centers,

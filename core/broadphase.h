@@ -56,6 +56,9 @@ inline constexpr double kLargeFactor = 4.0;
 // most this many cells a body; a sparse or far-flung scene gets a hash table of its occupied
 // cells instead (14 lookups a body, several times slower).
 inline constexpr double kDenseCellsPerBody = 8.0;
+// How much larger than 2 r_max a dense grid's cells may be made to stay within
+// kDenseCellsPerBody (the side's factor; the volume's is its cube).
+inline constexpr double kMaxCellGrowth = 1.5;
 
 // A box test |c_a - c_b|_k <= (r_a + r_b) (1 + kBoxSlack) on each axis k. The slack (2^-40,
 // far above the few ulps of rounding) makes the box test pass wherever the sphere test's
@@ -99,8 +102,7 @@ class GridBroadphase {
   int findOrAddCell(std::int64_t x, std::int64_t y, std::int64_t z);
   void buildDense(ThreadPool* pool);
   void buildHashed();
-  void scanRange(int first, int last, const SortedSphere& sa, int a,
-                 std::vector<BodyPair>& out) const;
+  BodyPair* scanRange(int first, int last, const SortedSphere& sa, int a, BodyPair* slot) const;
 
   // The input of the last build (spans: the caller keeps them alive until the chunks are done).
   std::span<const Vec3> centers_;

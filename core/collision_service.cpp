@@ -43,7 +43,8 @@ struct CollisionService::Scratch {
     HierarchyCounters counters;
   };
   std::vector<Chunk> chunks;
-  std::vector<int> contactStart;  // counting sort of the contacts by bodyA
+  std::vector<int> contactStart;  // counting sort of the contacts by bodyA; then impulse stamps
+  std::vector<int> evaluatedAt;   // per contact, during the impulse sweeps
 
   ThreadPool* poolFor(int threads) {
     if (threads <= 1) return nullptr;
@@ -135,7 +136,8 @@ ServiceMemory CollisionService::memory() const {
     m.stepScratch = s.typeSpheres.capacity() * sizeof(Scratch::TypeSphere) +
                     s.centers.capacity() * sizeof(Vec3) + s.radii.capacity() * sizeof(double) +
                     s.grid.scratchBytes() + s.chunks.capacity() * sizeof(Scratch::Chunk) +
-                    s.contactStart.capacity() * sizeof(int);
+                    s.contactStart.capacity() * sizeof(int) +
+                    s.evaluatedAt.capacity() * sizeof(int);
     for (const Scratch::Chunk& c : s.chunks)
       m.stepScratch += c.candidates.capacity() * sizeof(BodyPair) +
                        c.contacts.capacity() * sizeof(Contact);
@@ -210,20 +212,35 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
       }
       const Shape& shapeA = *shapes_[types_[typeOf_[i]].shape];
       const Shape& shapeB = *shapes_[types_[typeOf_[j]].shape];
-      const Placement a = placeBody(shapeA, states[i]);
-      const Placement b = placeBody(shapeB, states[j]);
-      if (on.orientationTest && !(shapeA.isCentredSphere && shapeB.isCentredSphere)) {
-        ++counters.orientation.pairsIn;
-        if (!orientationTest(a.cylinder, b.cylinder)) continue;
-        ++counters.orientation.pairsPassed;
+      std::optional<ElementContact> element;
+      Vec3 fromB;
+      if (shapeA.isCentredSphere && shapeB.isCentredSphere) {
+        // Two spheres centred on their c.g.s: the orientation test has nothing to add, and the
+        // element test [8]-[11] reads neither attitude (one sphere at x = 0 on any axis), so
+        // the chain test runs on the positions alone, without forming the placements.
+        ++counters.element.pairsIn;
+        element = chainContact({&shapeA.chain, states[i].positionInertial, Vec3::UnitX()},
+                               {&shapeB.chain, states[j].positionInertial, Vec3::UnitX()});
+        if (!element) continue;
+        fromB = element->pointFromB;
+      } else {
+        Placement a = placeForPrefilters(shapeA, states[i]);
+        Placement b = placeForPrefilters(shapeB, states[j]);
+        if (on.orientationTest) {
+          ++counters.orientation.pairsIn;
+          if (!orientationTest(a.cylinder, b.cylinder)) continue;
+          ++counters.orientation.pairsPassed;
+        }
+        completePlacement(a, shapeA, states[i]);
+        completePlacement(b, shapeB, states[j]);
+        ++counters.element.pairsIn;
+        element = elementTest(shapeA, a, states[i], shapeB, b, states[j]);
+        if (!element) continue;
+        // Arms [24] from B's placement: exact differences of nearby positions, never of the
+        // far-from-origin point (see Contact::armA).
+        fromB = element->pointFromB + (b.elementOrigin - states[j].positionInertial);
       }
-      ++counters.element.pairsIn;
-      const auto element = elementTest(shapeA, a, states[i], shapeB, b, states[j]);
-      if (!element) continue;
       ++counters.element.pairsPassed;
-      // Arms [24] from B's placement: exact differences of nearby positions, never of the
-      // far-from-origin point (see Contact::armA).
-      const Vec3 fromB = element->pointFromB + (b.elementOrigin - states[j].positionInertial);
       const Vec3 bToA = states[j].positionInertial - states[i].positionInertial;
       chunk.contacts.push_back({i, j, element->point, element->normal, element->depth,
                                 element->touchingPairs, fromB + bToA, fromB});
@@ -279,16 +296,35 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
     dcm[k].a = rotationBodyToInertial(states[report.contacts[k].bodyA]).transpose();
     dcm[k].b = rotationBodyToInertial(states[report.contacts[k].bodyB]).transpose();
   }
+  // A contact whose two bodies got no impulse since it was last found not approaching would
+  // find the same S (the same bits: nothing it reads has changed), so a sweep after the first
+  // skips it; only contacts next to an impulse are looked at again. The results are those of
+  // evaluating every contact in every sweep. Stamps: changedAt[body] = the clock at the body's
+  // last impulse (the contact sort's buffer, free now, zeroed), evaluatedAt[k] = the clock
+  // when contact k was last evaluated.
+  Scratch& s = scratch();
+  const int n = bodyCount();
+  std::vector<int>& changedAt = s.contactStart;
+  changedAt.assign(static_cast<std::size_t>(n), 0);
+  s.evaluatedAt.assign(report.contacts.size(), 0);
+  int clock = 1;
+  constexpr int kClockLimit = 0x7fffff00;  // past it (10^9 impulses), every contact every sweep
   for (int sweep = 0; sweep < settings_.maxSweeps; ++sweep) {
     bool anyApplied = false;
     for (std::size_t k = 0; k < report.contacts.size(); ++k) {
       const Contact& c = report.contacts[k];
+      if (sweep > 0 && clock < kClockLimit && changedAt[c.bodyA] <= s.evaluatedAt[k] &&
+          changedAt[c.bodyB] <= s.evaluatedAt[k])
+        continue;
+      s.evaluatedAt[k] = clock;
       const ContactImpulse r = resolveContactAtArms(
           states[c.bodyA], massProperties(c.bodyA), dcm[k].a, states[c.bodyB],
           massProperties(c.bodyB), dcm[k].b, c.armA, c.armB, c.normalInertial,
           settings_.restitution);
       if (!r.applied) continue;
       anyApplied = true;
+      if (clock < kClockLimit) ++clock;
+      changedAt[c.bodyA] = changedAt[c.bodyB] = clock;
       report.impulses.push_back(
           {static_cast<int>(k), c.bodyA, c.bodyB, r.approachSpeed, r.impulse, sweep});
     }

@@ -1,5 +1,7 @@
-// One body at its current pose, as every stage of the decision hierarchy needs it: computed
-// once per body per collision call, then shared by all of the body's candidate pairs.
+// One body at its current pose, as the stages of the decision hierarchy need it. The service
+// forms it only for pairs that pass the relative distance test, in two steps: the rotation
+// and bounding cylinder for the orientation test [3]-[7], then the element model's origin and
+// axis for the element test [8]-[11] if the orientation test passes. placeBody does both.
 #pragma once
 
 #include "core/body_state.h"
@@ -17,16 +19,27 @@ struct Placement {
   Vec3 chainAxis;      // n_axis = b^T e_x of the chain's own frame [3]
 };
 
-inline Placement placeBody(const Shape& shape, const BodyState& state) {
+// Rotation, bounding sphere and bounding cylinder: what the prefilters read.
+inline Placement placeForPrefilters(const Shape& shape, const BodyState& state) {
   Placement p;
   p.rotation = rotationBodyToInertial(state);
   p.sphereCenter = state.positionInertial + p.rotation * shape.boundingSphere.centerBody;
   p.sphereRadius = shape.boundingSphere.radius;
   p.cylinder = placeCylinder(shape.boundingCylinder, state.positionInertial, p.rotation);
+  return p;
+}
+
+// The element model's origin and axis, from the rotation placeForPrefilters formed.
+inline void completePlacement(Placement& p, const Shape& shape, const BodyState& state) {
   p.elementOrigin = shape.model == ElementModel::kMesh
                         ? state.positionInertial
                         : Vec3(state.positionInertial + p.rotation * shape.chainOriginBody);
   p.chainAxis = p.rotation * shape.chainFrameBody.col(0);
+}
+
+inline Placement placeBody(const Shape& shape, const BodyState& state) {
+  Placement p = placeForPrefilters(shape, state);
+  completePlacement(p, shape, state);
   return p;
 }
 

@@ -1,0 +1,251 @@
+// Issue 5: the collision service's results are the same bits for 1, 2 and more threads
+// (contacts, their order, every impulse and every state after resolution), on scenes large
+// enough to span many broadphase chunks, with a large body, non-centred chains and far-flung
+// clusters (the hash-table grid); the impulse sweeps, which skip contacts whose bodies did
+// not change, match the plain loop that evaluates every contact in every sweep; the thread
+// pool runs each task once and rethrows the lowest task's exception; identical bodies share
+// one interned (shape, mass) entry.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+#include "core/broadphase.h"
+#include "core/collision_service.h"
+#include "core/impulse.h"
+#include "core/thread_pool.h"
+#include "tests/core/test_bodies.h"
+
+namespace scatter {
+namespace {
+
+using testing::Random;
+
+bool sameBits(const void* a, const void* b, std::size_t bytes) {
+  return std::memcmp(a, b, bytes) == 0;
+}
+bool sameState(const BodyState& x, const BodyState& y) {
+  return sameBits(x.positionInertial.data(), y.positionInertial.data(), 3 * sizeof(double)) &&
+         sameBits(x.orientation.coeffs().data(), y.orientation.coeffs().data(), 4 * sizeof(double)) &&
+         sameBits(x.velocityInertial.data(), y.velocityInertial.data(), 3 * sizeof(double)) &&
+         sameBits(x.omegaBody.data(), y.omegaBody.data(), 3 * sizeof(double));
+}
+bool sameContact(const Contact& a, const Contact& b) {
+  return a.bodyA == b.bodyA && a.bodyB == b.bodyB &&
+         a.touchingElementPairs == b.touchingElementPairs &&
+         sameBits(a.pointInertial.data(), b.pointInertial.data(), 3 * sizeof(double)) &&
+         sameBits(a.normalInertial.data(), b.normalInertial.data(), 3 * sizeof(double)) &&
+         sameBits(&a.depth, &b.depth, sizeof(double)) &&
+         sameBits(a.armA.data(), b.armA.data(), 3 * sizeof(double)) &&
+         sameBits(a.armB.data(), b.armB.data(), 3 * sizeof(double));
+}
+
+struct Scene {
+  std::vector<std::shared_ptr<const Shape>> shapes;
+  std::vector<MassProperties> masses;
+  std::vector<BodyState> states;
+};
+
+// n bodies of four kinds (centred spheres, rods, rods whose chain sits off the c.g., one body
+// 30x larger than the rest), a handful of distinct masses, uniform in a cube sized for a few
+// contacts per ten bodies, or in `clusters` clusters 10^4 m apart (a sparse scene: the hash
+// table of occupied cells).
+Scene mixedScene(std::uint32_t seed, int n, int clusters) {
+  Random rng(seed);
+  std::vector<ChainSphere> rodSpheres;
+  for (int k = -3; k <= 3; ++k) rodSpheres.push_back({0.04 * k, 0.04});
+  const auto ball = makeChainShape(makeSingleSphere(0.1));
+  const auto rod = makeChainShape(makeSphereChain(rodSpheres));
+  const auto offRod = makeChainShape(makeSphereChain(rodSpheres), Mat3::Identity(), Vec3(0.05, 0.02, 0));
+  const auto big = makeChainShape(makeSingleSphere(3.0));
+  std::vector<MassProperties> masses;
+  for (int k = 0; k < 5; ++k) masses.push_back(testing::randomMass(rng));
+  Scene s;
+  const double half = 0.5 * 0.33 * std::cbrt(static_cast<double>(n) / std::max(clusters, 1));
+  for (int i = 0; i < n; ++i) {
+    s.shapes.push_back(i == n / 2 ? big : (i % 3 == 0 ? ball : (i % 3 == 1 ? rod : offRod)));
+    s.masses.push_back(masses[static_cast<std::size_t>(rng.integer(0, 4))]);
+    BodyState st = testing::randomState(rng, half);
+    if (clusters > 1) st.positionInertial += Vec3(1e4 * (i % clusters), -2e4 * (i % clusters), 0);
+    s.states.push_back(st);
+  }
+  return s;
+}
+
+CollisionService serviceFor(const Scene& s, int threads) {
+  CollisionSettings settings;
+  settings.restitution = 0.8;
+  settings.threads = threads;
+  CollisionService service(settings);
+  for (std::size_t i = 0; i < s.states.size(); ++i) service.addBody(s.shapes[i], s.masses[i]);
+  return service;
+}
+
+void expectSameForAllThreadCounts(const Scene& scene) {
+  std::vector<BodyState> reference = scene.states;
+  CollisionService one = serviceFor(scene, 1);
+  const CollisionReport r1 = one.collide(reference);
+  ASSERT_GT(r1.contacts.size(), 50u);
+  ASSERT_GT(r1.impulses.size(), 50u);
+  for (int threads : {2, 3, 8}) {
+    SCOPED_TRACE(threads);
+    CollisionService many = serviceFor(scene, threads);
+    for (int step = 0; step < 2; ++step) {  // a second step reuses the scratch and the pool
+      std::vector<BodyState> states = scene.states;
+      const CollisionReport r = many.collide(states);
+      ASSERT_EQ(r.contacts.size(), r1.contacts.size());
+      for (std::size_t k = 0; k < r.contacts.size(); ++k)
+        ASSERT_TRUE(sameContact(r.contacts[k], r1.contacts[k])) << "contact " << k;
+      ASSERT_EQ(r.impulses.size(), r1.impulses.size());
+      for (std::size_t k = 0; k < r.impulses.size(); ++k) {
+        EXPECT_EQ(r.impulses[k].contactIndex, r1.impulses[k].contactIndex);
+        EXPECT_EQ(r.impulses[k].sweep, r1.impulses[k].sweep);
+        EXPECT_TRUE(sameBits(&r.impulses[k].impulse, &r1.impulses[k].impulse, sizeof(double)));
+      }
+      EXPECT_EQ(r.sweeps, r1.sweeps);
+      EXPECT_EQ(r.counters.relativeDistance.pairsIn, r1.counters.relativeDistance.pairsIn);
+      EXPECT_EQ(r.counters.orientation.pairsPassed, r1.counters.orientation.pairsPassed);
+      EXPECT_EQ(r.counters.element.pairsPassed, r1.counters.element.pairsPassed);
+      for (std::size_t i = 0; i < states.size(); ++i)
+        ASSERT_TRUE(sameState(states[i], reference[i])) << "body " << i;
+    }
+  }
+}
+
+TEST(CollisionThreads, SameBitsForOneTwoAndManyThreads) {
+  // 6000 bodies: 6 chunks of the grid, a large body (tested against all), ~1 contact per body.
+  expectSameForAllThreadCounts(mixedScene(5101, 6000, 1));
+}
+
+TEST(CollisionThreads, SameBitsOnASparseSceneOfFarClusters) {
+  const Scene scene = mixedScene(5102, 3000, 4);
+  std::vector<Vec3> centres;
+  std::vector<double> radii;
+  for (std::size_t i = 0; i < scene.states.size(); ++i) {
+    centres.push_back(scene.states[i].positionInertial +
+                      rotationBodyToInertial(scene.states[i]) * scene.shapes[i]->boundingSphere.centerBody);
+    radii.push_back(scene.shapes[i]->boundingSphere.radius);
+  }
+  BroadphaseStats stats;
+  GridBroadphase().pairs(centres, radii, &stats);
+  ASSERT_FALSE(stats.dense);  // the case this test is for: the hash table
+  expectSameForAllThreadCounts(scene);
+}
+
+// The contacts come out in (bodyA, bodyB) order, each pair once, as the resolution needs.
+TEST(CollisionThreads, ContactsInBodyOrder) {
+  const Scene scene = mixedScene(5103, 4000, 1);
+  const std::vector<Contact> contacts = serviceFor(scene, 4).findContacts(scene.states);
+  ASSERT_GT(contacts.size(), 100u);
+  for (std::size_t k = 1; k < contacts.size(); ++k)
+    ASSERT_LT(std::pair(contacts[k - 1].bodyA, contacts[k - 1].bodyB),
+              std::pair(contacts[k].bodyA, contacts[k].bodyB));
+}
+
+// The sweeps skip a contact whose bodies got no impulse since it was last evaluated; the
+// plain loop of model.md section 3 evaluates every contact in every sweep. A crowded cluster
+// needs many sweeps, and both must give the same bits.
+TEST(CollisionThreads, SkippingUnchangedContactsMatchesThePlainSweeps) {
+  Random rng(5104);
+  const auto ball = makeChainShape(makeSingleSphere(0.1));
+  CollisionService service;
+  std::vector<BodyState> states;
+  for (int i = 0; i < 400; ++i) {
+    service.addBody(ball, testing::solidSphereMass(rng.uniform(0.5, 2.0), 0.1));
+    BodyState st;
+    st.positionInertial = rng.inBox(0.6);
+    st.velocityInertial = rng.inBall(3.0);
+    states.push_back(st);
+  }
+  std::vector<BodyState> plain = states;
+  const CollisionReport report = service.collide(states);
+  ASSERT_GT(report.sweeps, 3);
+  ASSERT_GT(report.impulses.size(), report.contacts.size());
+  std::vector<AppliedImpulse> applied;
+  std::vector<Mat3> dcmA, dcmB;
+  for (const Contact& c : report.contacts) {
+    dcmA.push_back(rotationBodyToInertial(plain[c.bodyA]).transpose());
+    dcmB.push_back(rotationBodyToInertial(plain[c.bodyB]).transpose());
+  }
+  int sweeps = 0;
+  for (int sweep = 0; sweep < service.settings().maxSweeps; ++sweep) {
+    bool any = false;
+    for (std::size_t k = 0; k < report.contacts.size(); ++k) {
+      const Contact& c = report.contacts[k];
+      const ContactImpulse r = resolveContactAtArms(
+          plain[c.bodyA], service.massProperties(c.bodyA), dcmA[k], plain[c.bodyB],
+          service.massProperties(c.bodyB), dcmB[k], c.armA, c.armB, c.normalInertial,
+          service.settings().restitution);
+      if (!r.applied) continue;
+      any = true;
+      applied.push_back({static_cast<int>(k), c.bodyA, c.bodyB, r.approachSpeed, r.impulse, sweep});
+    }
+    sweeps = sweep + 1;
+    if (!any) break;
+  }
+  EXPECT_EQ(report.sweeps, sweeps);
+  ASSERT_EQ(report.impulses.size(), applied.size());
+  for (std::size_t k = 0; k < applied.size(); ++k) {
+    EXPECT_EQ(report.impulses[k].contactIndex, applied[k].contactIndex);
+    EXPECT_EQ(report.impulses[k].sweep, applied[k].sweep);
+    EXPECT_TRUE(sameBits(&report.impulses[k].impulse, &applied[k].impulse, sizeof(double)));
+  }
+  for (std::size_t i = 0; i < states.size(); ++i) ASSERT_TRUE(sameState(states[i], plain[i])) << i;
+}
+
+TEST(ThreadPool, RunsEveryTaskOnceAndRethrowsTheLowestFailure) {
+  ThreadPool pool(4);
+  EXPECT_EQ(pool.threadCount(), 4);
+  std::vector<std::atomic<int>> runs(1000);
+  pool.parallelFor(1000, [&](int k) { ++runs[k]; });
+  for (const auto& r : runs) EXPECT_EQ(r.load(), 1);
+  for (int repeat = 0; repeat < 20; ++repeat) {
+    try {
+      pool.parallelFor(64, [](int k) {
+        if (k % 10 == 7) throw std::runtime_error(std::to_string(k));
+      });
+      FAIL() << "no exception";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "7");
+    }
+  }
+  pool.parallelFor(0, [](int) { FAIL(); });
+}
+
+TEST(CollisionThreads, BadThreadCountIsRejected) {
+  CollisionSettings settings;
+  settings.threads = -1;
+  EXPECT_THROW(CollisionService{settings}, std::invalid_argument);
+  CollisionService service;
+  EXPECT_THROW(service.setThreads(-2), std::invalid_argument);
+  EXPECT_NO_THROW(service.setThreads(0));  // all cores
+  EXPECT_GE(resolvedThreadCount(0), 1);
+}
+
+// 3000 bodies of 2 shapes and 3 masses hold 6 interned entries and a 4-byte index each; every
+// body reads back its own shape and mass properties.
+TEST(CollisionThreads, IdenticalBodiesShareOneEntry) {
+  Random rng(5105);
+  const auto a = makeChainShape(makeSingleSphere(0.1));
+  const auto b = makeChainShape(makeSingleSphere(0.2));
+  const MassProperties m[3] = {testing::randomMass(rng), testing::randomMass(rng),
+                               testing::randomMass(rng)};
+  CollisionService service;
+  service.reserveBodies(3000);
+  for (int i = 0; i < 3000; ++i) service.addBody(i % 2 ? a : b, m[i % 3]);
+  EXPECT_EQ(service.bodyTypeCount(), 6);
+  EXPECT_EQ(service.memory().bodyRecords, 3000 * sizeof(std::uint32_t));
+  for (int i = 0; i < 3000; ++i) {
+    EXPECT_EQ(&service.shape(i), (i % 2 ? a : b).get());
+    EXPECT_TRUE(sameBits(&service.massProperties(i), &m[i % 3], sizeof(MassProperties)));
+  }
+  // A copy has the same bodies and works on its own.
+  CollisionService copy = service;
+  EXPECT_EQ(copy.bodyCount(), 3000);
+  EXPECT_EQ(&copy.shape(7), a.get());
+}
+
+}  // namespace
+}  // namespace scatter
