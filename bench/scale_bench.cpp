@@ -25,6 +25,7 @@
 
 #include <fcl/fcl.h>
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <vector>
@@ -240,12 +241,20 @@ void BM_Step_Bullet(benchmark::State& state) {
       state.ResumeTiming();
       placeAll();
       world.performDiscreteCollisionDetection();
-      long touching = 0;
-      const int manifolds = dispatcher.getNumManifolds();
-      for (int m = 0; m < manifolds; ++m)
-        touching += dispatcher.getManifoldByIndexInternal(m)->getNumContacts() > 0;
-      contacts = touching;
     }
+    // Contacts, counted after the timing: body pairs with a manifold point at distance <= 0
+    // (Bullet keeps points up to its contact breaking threshold, 2 cm, apart, and a compound
+    // pair may hold several manifolds).
+    std::vector<std::pair<const void*, const void*>> touching;
+    for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
+      const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
+      bool touches = false;
+      for (int k = 0; k < manifold->getNumContacts(); ++k)
+        touches |= manifold->getContactPoint(k).getDistance() <= 0;
+      if (touches) touching.emplace_back(manifold->getBody0(), manifold->getBody1());
+    }
+    std::sort(touching.begin(), touching.end());
+    contacts = std::unique(touching.begin(), touching.end()) - touching.begin();
     reportStep(state, n, heapBytes, contacts);
     for (auto& o : objects) world.removeCollisionObject(o.get());
   }

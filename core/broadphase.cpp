@@ -267,20 +267,33 @@ void GridBroadphase::buildDense(ThreadPool* pool) {
       sortedId_[slot] = i;
     }
   });
-  // Each cell's ids in increasing order (cells hold a few bodies: insertion sort), then the
-  // spheres copied in that order so that neighbouring cells' bodies are near in memory.
-  forBlocks(pool, cellCount, 4 * kScanBlock, [&](int begin, int end, int) {
-    for (int c = begin; c < end; ++c) {
-      const int first = cellStart_[c], last = cellStart_[c + 1];
-      if (atomic)
-        for (int p = first + 1; p < last; ++p)
-          for (int q = p; q > first && sortedId_[q - 1] > sortedId_[q]; --q)
-            std::swap(sortedId_[q - 1], sortedId_[q]);
-      for (int p = first; p < last; ++p) {
-        const int i = sortedId_[p];
-        sorted_[p] = {centers_[i].x(), centers_[i].y(), centers_[i].z(), radii_[i]};
-        sortedCell_[p] = c;
+  // Passes over the bodies in cell order (not over the cells, 8 times as many): each body's
+  // cell; in parallel, each cell's few ids sorted (insertion sort of each run of one cell,
+  // each run sorted by the block it starts in); then the spheres copied in that order, so
+  // that neighbouring cells' bodies are near in memory.
+  const int normalCount = static_cast<int>(sortedId_.size());
+  forBlocks(pool, normalCount, kScanBlock, [&](int begin, int end, int) {
+    for (int p = begin; p < end; ++p) sortedCell_[p] = cellOf_[sortedId_[p]];
+  });
+  if (atomic)
+    forBlocks(pool, normalCount, kScanBlock, [&](int begin, int, int k) {
+      int p = begin;
+      if (k > 0)  // a run that started in the previous block is that block's
+        while (p < normalCount && sortedCell_[p] == sortedCell_[p - 1]) ++p;
+      const int blockEnd = std::min(normalCount, begin + kScanBlock);
+      while (p < blockEnd) {
+        int last = p + 1;
+        while (last < normalCount && sortedCell_[last] == sortedCell_[p]) ++last;
+        for (int q = p + 1; q < last; ++q)
+          for (int t = q; t > p && sortedId_[t - 1] > sortedId_[t]; --t)
+            std::swap(sortedId_[t - 1], sortedId_[t]);
+        p = last;
       }
+    });
+  forBlocks(pool, normalCount, kScanBlock, [&](int begin, int end, int) {
+    for (int p = begin; p < end; ++p) {
+      const int i = sortedId_[p];
+      sorted_[p] = {centers_[i].x(), centers_[i].y(), centers_[i].z(), radii_[i]};
     }
   });
 }

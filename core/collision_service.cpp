@@ -19,7 +19,9 @@ namespace {
 // Bodies per task when computing the bounding spheres, and rows of the all-pairs loop per task
 // when the broadphase is switched off.
 constexpr int kSphereBlock = 8192;
+
 constexpr int kAllPairsRows = 64;
+constexpr std::size_t kPrefetchAhead = 8;  // candidate pairs
 
 }  // namespace
 
@@ -28,6 +30,7 @@ constexpr int kAllPairsRows = 64;
 // counters and their merge in chunk order do not depend on which thread ran what.
 struct CollisionService::Scratch {
   std::unique_ptr<ThreadPool> pool;
+  ThreadPool* activePool = nullptr;  // the pool of the last findContacts, or none
   struct TypeSphere {  // each BodyType's bounding sphere, as the per-body loop needs it
     Vec3 centerBody;
     double radius;
@@ -152,7 +155,9 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
     throw std::invalid_argument("findContacts: one state per registered body expected");
   const HierarchySwitches& on = settings_.switches;
   Scratch& s = scratch();
-  ThreadPool* pool = s.poolFor(resolvedThreadCount(settings_.threads));
+  ThreadPool* pool =
+      n >= settings_.minBodiesForThreads ? s.poolFor(resolvedThreadCount(settings_.threads)) : nullptr;
+  s.activePool = pool;
   const auto parallel = [&](int count, const std::function<void(int)>& task) {
     if (pool)
       pool->parallelFor(count, task);
@@ -204,7 +209,21 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
         for (int j = i + 1; j < n; ++j) chunk.candidates.emplace_back(i, j);
     }
     counters.broadphase.pairsPassed = chunk.candidates.size();
-    for (const auto& [i, j] : chunk.candidates) {
+    const std::size_t candidateCount = chunk.candidates.size();
+    for (std::size_t c = 0; c < candidateCount; ++c) {
+      // The pairs come in cell order, so their ids (and the host's states) are all over
+      // memory: the centres and states of a pair a few ahead are fetched while this one is
+      // tested (a cache miss each otherwise, most of the stage's time at 72,200 bodies).
+      if (c + kPrefetchAhead < candidateCount) {
+        const auto [pi, pj] = chunk.candidates[c + kPrefetchAhead];
+        __builtin_prefetch(&s.centers[pi]);
+        __builtin_prefetch(&s.centers[pj]);
+        __builtin_prefetch(&states[pi]);
+        __builtin_prefetch(reinterpret_cast<const char*>(&states[pi]) + 64);
+        __builtin_prefetch(&states[pj]);
+        __builtin_prefetch(reinterpret_cast<const char*>(&states[pj]) + 64);
+      }
+      const auto [i, j] = chunk.candidates[c];
       if (on.relativeDistanceTest) {
         ++counters.relativeDistance.pairsIn;
         if (!relativeDistanceTest(s.centers[i], s.radii[i], s.centers[j], s.radii[j])) continue;
@@ -291,11 +310,25 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   struct ContactFrames {
     Mat3 a, b;
   };
+  const int contactCount = static_cast<int>(report.contacts.size());
   std::vector<ContactFrames> dcm(report.contacts.size());
-  for (std::size_t k = 0; k < report.contacts.size(); ++k) {
-    dcm[k].a = rotationBodyToInertial(states[report.contacts[k].bodyA]).transpose();
-    dcm[k].b = rotationBodyToInertial(states[report.contacts[k].bodyB]).transpose();
-  }
+  const auto frames = [&](int block) {
+    const int end = std::min(contactCount, (block + 1) * kSphereBlock);
+    for (int k = block * kSphereBlock; k < end; ++k) {
+      if (k + static_cast<int>(kPrefetchAhead) < end) {  // see the pair loop of findContacts
+        const Contact& ahead = report.contacts[k + kPrefetchAhead];
+        __builtin_prefetch(&states[ahead.bodyA]);
+        __builtin_prefetch(&states[ahead.bodyB]);
+      }
+      dcm[k].a = rotationBodyToInertial(states[report.contacts[k].bodyA]).transpose();
+      dcm[k].b = rotationBodyToInertial(states[report.contacts[k].bodyB]).transpose();
+    }
+  };
+  const int frameBlocks = (contactCount + kSphereBlock - 1) / kSphereBlock;
+  if (ThreadPool* pool = scratch().activePool)
+    pool->parallelFor(frameBlocks, frames);
+  else
+    for (int block = 0; block < frameBlocks; ++block) frames(block);
   // A contact whose two bodies got no impulse since it was last found not approaching would
   // find the same S (the same bits: nothing it reads has changed), so a sweep after the first
   // skips it; only contacts next to an impulse are looked at again. The results are those of
@@ -313,6 +346,13 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
     bool anyApplied = false;
     for (std::size_t k = 0; k < report.contacts.size(); ++k) {
       const Contact& c = report.contacts[k];
+      if (sweep == 0 && k + kPrefetchAhead < report.contacts.size()) {
+        const Contact& ahead = report.contacts[k + kPrefetchAhead];
+        for (const BodyState* st : {&states[ahead.bodyA], &states[ahead.bodyB]}) {
+          __builtin_prefetch(st, 1);
+          __builtin_prefetch(reinterpret_cast<const char*>(st) + 64, 1);
+        }
+      }
       if (sweep > 0 && clock < kClockLimit && changedAt[c.bodyA] <= s.evaluatedAt[k] &&
           changedAt[c.bodyB] <= s.evaluatedAt[k])
         continue;

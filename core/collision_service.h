@@ -57,6 +57,10 @@ struct CollisionSettings {
   // hardware's concurrency. Results are the same bits for any count (contacts are put in
   // (bodyA, bodyB) order before resolution, which stays on one thread).
   int threads = 1;
+  // Below this many bodies a step runs on the calling thread whatever `threads` says: a step of
+  // 10^4 bodies takes about a millisecond, and waking the workers for each of its parallel
+  // passes costs more than they save (measured on a shared 2-core VM). Same results either way.
+  int minBodiesForThreads = 20000;
 };
 
 struct CollisionReport {

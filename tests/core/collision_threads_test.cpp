@@ -78,6 +78,7 @@ CollisionService serviceFor(const Scene& s, int threads) {
   CollisionSettings settings;
   settings.restitution = 0.8;
   settings.threads = threads;
+  settings.minBodiesForThreads = 0;  // threads even for these small scenes
   CollisionService service(settings);
   for (std::size_t i = 0; i < s.states.size(); ++i) service.addBody(s.shapes[i], s.masses[i]);
   return service;
@@ -137,7 +138,7 @@ TEST(CollisionThreads, SameBitsOnASparseSceneOfFarClusters) {
 // The contacts come out in (bodyA, bodyB) order, each pair once, as the resolution needs.
 TEST(CollisionThreads, ContactsInBodyOrder) {
   const Scene scene = mixedScene(5103, 4000, 1);
-  const std::vector<Contact> contacts = serviceFor(scene, 4).findContacts(scene.states);
+  const std::vector<Contact> contacts = serviceFor(scene, 4).findContacts(scene.states);  // 4 threads
   ASSERT_GT(contacts.size(), 100u);
   for (std::size_t k = 1; k < contacts.size(); ++k)
     ASSERT_LT(std::pair(contacts[k - 1].bodyA, contacts[k - 1].bodyB),
