@@ -294,12 +294,15 @@ void BM_Overhead_HostStep(benchmark::State& state) {
   state.counters["contacts"] = static_cast<double>(contacts);
 }
 
-void scaleArgs(benchmark::internal::Benchmark* b, bool threads) {
+// Bullet's world holds about 10 kB per sphere here (its fat AABBs, 5 cm of DBVT margin and
+// 2 cm of contact threshold around 5 cm spheres, make many pair-cache entries, each with a
+// collision algorithm), 10 GB at 10^6: that one case is left out of the shared machine's run.
+void scaleArgs(benchmark::internal::Benchmark* b, bool threads, bool bullet = false) {
   b->ArgNames({"body", "bodies", "threads"});
   for (int body : {0, 1})
     for (int n : {1000, 10000, 72200, 1000000})
       for (int t : {1, 2})
-        if (threads || t == 1) b->Args({body, n, t});
+        if ((threads || t == 1) && !(bullet && body == 0 && n == 1000000)) b->Args({body, n, t});
   b->UseRealTime()->Unit(benchmark::kMillisecond);
 }
 
@@ -309,7 +312,7 @@ BENCHMARK(BM_Step_Fcl<fcl::DynamicAABBTreeCollisionManagerd>)
 BENCHMARK(BM_Step_Fcl<fcl::DynamicAABBTreeCollisionManager_Arrayd>)
     ->Apply([](auto* b) { scaleArgs(b, false); });
 #ifdef SCATTER_HAVE_BULLET
-BENCHMARK(BM_Step_Bullet)->Apply([](auto* b) { scaleArgs(b, false); });
+BENCHMARK(BM_Step_Bullet)->Apply([](auto* b) { scaleArgs(b, false, true); });
 #endif
 BENCHMARK(BM_Overhead_HostStep)
     ->ArgNames({"body", "bodies", "neighbours_x100"})
