@@ -48,6 +48,7 @@ void forBlocks(ThreadPool* pool, int n, int block, F&& fn) {
 }
 
 constexpr int kScanBlock = 16384;  // bodies or cells per block of the parallel passes
+constexpr int kAhead = 16;         // software prefetch distance of the gathers, in bodies
 
 }  // namespace
 
@@ -233,8 +234,16 @@ void GridBroadphase::buildDense(ThreadPool* pool) {
       const std::int64_t kx = static_cast<std::int64_t>((c.x() - lx) / h);
       const std::int64_t ky = static_cast<std::int64_t>((c.y() - ly) / h);
       const std::int64_t kz = static_cast<std::int64_t>((c.z() - lz) / h);
-      const int cell = static_cast<int>((kx + 1) + row * (ky + 1) + layer * (kz + 1));
-      cellOf_[i] = cell;
+      cellOf_[i] = static_cast<int>((kx + 1) + row * (ky + 1) + layer * (kz + 1));
+    }
+    // Counted in a second loop over the block, so that the cell a few bodies ahead can be
+    // fetched while this one is counted: at 10^6 bodies the cell array is 32 MB and every
+    // count is a miss otherwise.
+    for (int i = begin; i < end; ++i) {
+      if (i + kAhead < end && cellOf_[i + kAhead] >= 0)
+        __builtin_prefetch(&cellStart_[cellOf_[i + kAhead]], 1);
+      const int cell = cellOf_[i];
+      if (cell < 0) continue;
       if (atomic)
         std::atomic_ref<int>(cellStart_[cell]).fetch_add(1, std::memory_order_relaxed);
       else
@@ -260,6 +269,8 @@ void GridBroadphase::buildDense(ThreadPool* pool) {
   // Slots from each cell's end down: afterwards cellStart_[c] is the start of cell c.
   forBlocks(pool, n, kScanBlock, [&](int begin, int end, int) {
     for (int i = begin; i < end; ++i) {
+      if (i + kAhead < end && cellOf_[i + kAhead] >= 0)
+        __builtin_prefetch(&cellStart_[cellOf_[i + kAhead]], 1);
       const int cell = cellOf_[i];
       if (cell < 0) continue;
       const int slot = atomic ? std::atomic_ref<int>(cellStart_[cell]).fetch_sub(1, std::memory_order_relaxed) - 1
@@ -273,7 +284,10 @@ void GridBroadphase::buildDense(ThreadPool* pool) {
   // that neighbouring cells' bodies are near in memory.
   const int normalCount = static_cast<int>(sortedId_.size());
   forBlocks(pool, normalCount, kScanBlock, [&](int begin, int end, int) {
-    for (int p = begin; p < end; ++p) sortedCell_[p] = cellOf_[sortedId_[p]];
+    for (int p = begin; p < end; ++p) {
+      if (p + kAhead < end) __builtin_prefetch(&cellOf_[sortedId_[p + kAhead]]);
+      sortedCell_[p] = cellOf_[sortedId_[p]];
+    }
   });
   if (atomic)
     forBlocks(pool, normalCount, kScanBlock, [&](int begin, int, int k) {
@@ -292,6 +306,10 @@ void GridBroadphase::buildDense(ThreadPool* pool) {
     });
   forBlocks(pool, normalCount, kScanBlock, [&](int begin, int end, int) {
     for (int p = begin; p < end; ++p) {
+      if (p + kAhead < end) {
+        __builtin_prefetch(&centers_[sortedId_[p + kAhead]]);
+        __builtin_prefetch(&radii_[sortedId_[p + kAhead]]);
+      }
       const int i = sortedId_[p];
       sorted_[p] = {centers_[i].x(), centers_[i].y(), centers_[i].z(), radii_[i]};
     }

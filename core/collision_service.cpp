@@ -283,8 +283,14 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
     for (int k = 0; k < chunkCount; ++k)
       for (const Contact& c : s.chunks[k].contacts) ++s.contactStart[c.bodyA + 1];
     for (int a = 0; a < n; ++a) s.contactStart[a + 1] += s.contactStart[a];
-    for (int k = 0; k < chunkCount; ++k)
-      for (const Contact& c : s.chunks[k].contacts) contacts[s.contactStart[c.bodyA]++] = c;
+    for (int k = 0; k < chunkCount; ++k) {
+      const std::vector<Contact>& from = s.chunks[k].contacts;
+      for (std::size_t q = 0; q < from.size(); ++q) {
+        if (q + kPrefetchAhead < from.size())
+          __builtin_prefetch(&contacts[s.contactStart[from[q + kPrefetchAhead].bodyA]], 1);
+        contacts[s.contactStart[from[q].bodyA]++] = from[q];
+      }
+    }
     // contactStart[a] is now the end of a's bucket.
     int begin = 0;
     for (int a = 0; a < n; ++a) {
