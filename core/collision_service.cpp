@@ -46,6 +46,10 @@ struct CollisionService::Scratch {
     HierarchyCounters counters;
   };
   std::vector<Chunk> chunks;
+  struct ContactFrames {
+    Mat3 a, b;  // b of model.md for the contact's two bodies
+  };
+  std::vector<ContactFrames> frames;  // per contact, during the impulse sweeps
   std::vector<int> contactStart;  // counting sort of the contacts by bodyA; then impulse stamps
   std::vector<int> evaluatedAt;   // per contact, during the impulse sweeps
 
@@ -140,7 +144,8 @@ ServiceMemory CollisionService::memory() const {
                     s.centers.capacity() * sizeof(Vec3) + s.radii.capacity() * sizeof(double) +
                     s.grid.scratchBytes() + s.chunks.capacity() * sizeof(Scratch::Chunk) +
                     s.contactStart.capacity() * sizeof(int) +
-                    s.evaluatedAt.capacity() * sizeof(int);
+                    s.evaluatedAt.capacity() * sizeof(int) +
+                    s.frames.capacity() * sizeof(Scratch::ContactFrames);
     for (const Scratch::Chunk& c : s.chunks)
       m.stepScratch += c.candidates.capacity() * sizeof(BodyPair) +
                        c.contacts.capacity() * sizeof(Contact);
@@ -311,13 +316,12 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   totals_ += report.counters;
   if (report.contacts.empty()) return report;
 
-  // Attitudes do not change during the impulses: b of both bodies once per contact (sized by
-  // the contacts, not by the scene: a step of 10^5 bodies with a few contacts allocates a few).
-  struct ContactFrames {
-    Mat3 a, b;
-  };
+  // Attitudes do not change during the impulses: b of both bodies once per contact, in the
+  // scratch (sized by the contacts, kept between steps: a fresh 20 MB each step cost more in
+  // page faults on the VM than the frames themselves).
   const int contactCount = static_cast<int>(report.contacts.size());
-  std::vector<ContactFrames> dcm(report.contacts.size());
+  std::vector<Scratch::ContactFrames>& dcm = scratch().frames;
+  dcm.resize(report.contacts.size());
   const auto frames = [&](int block) {
     const int end = std::min(contactCount, (block + 1) * kSphereBlock);
     for (int k = block * kSphereBlock; k < end; ++k) {
