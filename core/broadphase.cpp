@@ -175,9 +175,10 @@ void GridBroadphase::build(std::span<const Vec3> centers, std::span<const double
       }
     };
     layOut();
-    // A scene just over the limit (equal spheres at 0.5 neighbours need 8.4 cells a body at
-    // h = 2 r) gets cells a little larger instead of the hash table: up to kMaxCellGrowth on
-    // the side, each body scans a little more, which costs far less than 14 hash lookups.
+    // A scene over the limit gets larger cells instead of the hash table (equal spheres at 0.5
+    // neighbours need 8.4 cells a body at h = 2 r, a uniform sparse scene many more): each body
+    // scans a few more, which costs far less than 14 hash lookups, unless the bodies crowd into
+    // the larger cells (far clusters in one box): then the hash table at h = 2 r after all.
     const double h0 = h_;
     for (int tries = 0; total > limit && tries < 4; ++tries) {
       const double grow = std::cbrt(total / limit) * 1.01;
@@ -191,9 +192,16 @@ void GridBroadphase::build(std::span<const Vec3> centers, std::span<const double
     sortedId_.resize(static_cast<std::size_t>(normalCount));
     sortedCell_.resize(static_cast<std::size_t>(normalCount));
     if (dense_) {
-      buildDense(pool);
+      // Crowding: the sum of squared cell counts, about N for bodies spread one or none a cell.
+      const double crowding = buildDense(pool);
+      if (h_ > kCheckCrowdingAbove * h0 && crowding > kMaxCrowding * normalCount) {
+        dense_ = false;
+        h_ = h0;
+      }
       cells = static_cast<std::int64_t>(total);
-    } else {
+    }
+    if (!dense_) {
+      cells = 0;
       buildHashed();
       for (const Cell& c : table_) cells += c.first >= 0;
     }
@@ -210,7 +218,7 @@ void GridBroadphase::build(std::span<const Vec3> centers, std::span<const double
 // Counting sort of the normal bodies into the cell array. In parallel the counts and slots are
 // taken with atomic increments, so a cell's bodies land in scheduling order; each cell's few
 // ids are then sorted, which makes the layout (and so every chunk) a function of the input.
-void GridBroadphase::buildDense(ThreadPool* pool) {
+double GridBroadphase::buildDense(ThreadPool* pool) {
   const int n = static_cast<int>(centers_.size());
   const std::int64_t total = dims_[0] * dims_[1] * dims_[2];
   const int cellCount = static_cast<int>(total);
@@ -254,11 +262,19 @@ void GridBroadphase::buildDense(ThreadPool* pool) {
   // offsets in order, then each block shifted.
   const int scanBlocks = (cellCount + 4 * kScanBlock - 1) / (4 * kScanBlock);
   std::vector<int> blockSum(static_cast<std::size_t>(scanBlocks) + 1, 0);
+  std::vector<double> blockCrowding(static_cast<std::size_t>(scanBlocks), 0.0);
   forBlocks(pool, cellCount, 4 * kScanBlock, [&](int begin, int end, int k) {
     int sum = 0;
-    for (int c = begin; c < end; ++c) sum = (cellStart_[c] += sum);
+    double squares = 0.0;  // exact: integers far below 2^53
+    for (int c = begin; c < end; ++c) {
+      squares += static_cast<double>(cellStart_[c]) * cellStart_[c];
+      sum = (cellStart_[c] += sum);
+    }
     blockSum[k + 1] = sum;
+    blockCrowding[k] = squares;
   });
+  double crowding = 0.0;
+  for (double b : blockCrowding) crowding += b;
   for (int k = 0; k < scanBlocks; ++k) blockSum[k + 1] += blockSum[k];
   forBlocks(pool, cellCount, 4 * kScanBlock, [&](int begin, int end, int k) {
     const int offset = blockSum[k];
@@ -314,6 +330,7 @@ void GridBroadphase::buildDense(ThreadPool* pool) {
       sorted_[p] = {centers_[i].x(), centers_[i].y(), centers_[i].z(), radii_[i]};
     }
   });
+  return crowding;
 }
 
 void GridBroadphase::buildHashed() {

@@ -57,8 +57,12 @@ inline constexpr double kLargeFactor = 4.0;
 // cells instead (14 lookups a body, several times slower).
 inline constexpr double kDenseCellsPerBody = 8.0;
 // How much larger than 2 r_max a dense grid's cells may be made to stay within
-// kDenseCellsPerBody (the side's factor; the volume's is its cube).
-inline constexpr double kMaxCellGrowth = 1.5;
+// kDenseCellsPerBody (the side's factor; the volume's is its cube). Past kCheckCrowdingAbove,
+// the grid is kept only if the sum of squared cell counts stays within kMaxCrowding x N (about
+// N when the bodies are spread out; far clusters crowded into a few cells give far more).
+inline constexpr double kMaxCellGrowth = 16.0;
+inline constexpr double kCheckCrowdingAbove = 1.5;
+inline constexpr double kMaxCrowding = 4.0;
 
 // A box test |c_a - c_b|_k <= (r_a + r_b) (1 + kBoxSlack) on each axis k. The slack (2^-40,
 // far above the few ulps of rounding) makes the box test pass wherever the sphere test's
@@ -100,7 +104,7 @@ class GridBroadphase {
   };
   int findCell(std::int64_t x, std::int64_t y, std::int64_t z) const;
   int findOrAddCell(std::int64_t x, std::int64_t y, std::int64_t z);
-  void buildDense(ThreadPool* pool);
+  double buildDense(ThreadPool* pool);  // returns the sum of squared cell counts
   void buildHashed();
   BodyPair* scanRange(int first, int last, const SortedSphere& sa, int a, BodyPair* slot) const;
 

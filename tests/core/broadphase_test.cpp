@@ -111,7 +111,9 @@ TEST(GridBroadphase, OneHugeBodyAmongSmallOnes) {
   BroadphaseStats stats;
   GridBroadphase().pairs(s.centers, s.radii, &stats);
   EXPECT_EQ(stats.largeBodies, 1);
-  EXPECT_LT(stats.cellSize, 0.07);  // cells sized for the small bodies, not the huge one
+  // Cells sized for the small bodies and their spacing (a sparse scene's cells grow to about
+  // kDenseCellsPerBody a body: 0.6 m here), never for the huge one (6 m).
+  EXPECT_LT(stats.cellSize, 1.0);
   checkAgainstBruteForce(s, "huge");
 }
 
