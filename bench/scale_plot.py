@@ -101,7 +101,7 @@ def tables(steps, overhead):
 
 
 def svg(steps):
-    width, height, pad = 980, 420, 60
+    width, height, pad = 1040, 440, 80
     panel = (width - 3 * pad) / 2
     xs = [1e3, 1e6]
     per_body = [1e6 * ms(r) / n for (b, n), row in steps.items() for r in row.values()]
@@ -147,12 +147,12 @@ def svg(steps):
             ref = [(n, v0 * math.log(n) / math.log(n0)) for n in (1e3, 1e4, 1e5, 1e6) if n >= n0]
             path = " ".join(f"{x_of(i, n):.1f},{y_of(v):.1f}" for n, v in ref)
             parts.append(f'<polyline points="{path}" fill="none" stroke="#888" stroke-dasharray="5,4"/>')
-    ly = height - 14
-    lx = pad
+    ly = height - 10
+    lx = 10
     for key, label, colour in METHODS + [("ref", "N log N growth from scatter 1 thread at 1e3", "#888")]:
         parts.append(f'<line x1="{lx}" y1="{ly - 4}" x2="{lx + 18}" y2="{ly - 4}" stroke="{colour}" stroke-width="2"' + (' stroke-dasharray="5,4"' if key == "ref" else "") + "/>")
         parts.append(f'<text x="{lx + 22}" y="{ly}">{label}</text>')
-        lx += 22 + 7 * len(label) + 16
+        lx += 22 + 6.8 * len(label) + 12
     parts.append("</svg>")
     return "\n".join(parts)
 
