@@ -8,6 +8,7 @@ add_library(scatter_core
   mesh_body.cpp
   shape.cpp
   simulation.cpp
+  thread_pool.cpp
   time_step_safety.cpp
 )
 target_link_libraries(scatter_core PUBLIC scatter_geometry)
