@@ -43,3 +43,15 @@ target_include_directories(scatter_broadphase_bench PRIVATE ${PROJECT_SOURCE_DIR
 target_link_libraries(scatter_broadphase_bench PRIVATE scatter::scatter fcl
   benchmark::benchmark_main)
 target_compile_options(scatter_broadphase_bench PRIVATE ${SCATTER_WARNINGS})
+
+# Benchmarks of issue 4: the canal surface's element test against sphere chains of 4 to 128
+# spheres and FCL mesh-mesh on the same poses. Rerun: build/bench/scatter_canal_bench
+#   --benchmark_repetitions=9 --benchmark_enable_random_interleaving=true
+#   --benchmark_report_aggregates_only=true
+add_executable(scatter_canal_bench
+  poses.cpp
+  canal_bench.cpp
+)
+target_include_directories(scatter_canal_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(scatter_canal_bench PRIVATE scatter::scatter fcl benchmark::benchmark_main)
+target_compile_options(scatter_canal_bench PRIVATE ${SCATTER_WARNINGS})
