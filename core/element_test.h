@@ -9,7 +9,8 @@
 
 namespace scatter {
 
-// Sphere pairs [8]-[11] for two chains; FCL for meshes and mixed pairs. The contact's
+// Sphere pairs [8]-[11] for two chains; the canal minimisation for canals and canal-chain
+// pairs; FCL for any pair with a mesh (the table in core/shape.h). The contact's
 // pointFromB is relative to B's element origin (Placement::elementOrigin).
 std::optional<ElementContact> elementTest(const Shape& shapeA, const Placement& a,
                                           const BodyState& stateA, const Shape& shapeB,

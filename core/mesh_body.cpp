@@ -20,12 +20,21 @@ MeshBody makeMeshBody(TriangleMesh mesh, BvhKind bvhKind) {
   return body;
 }
 
-MeshChainFit makeMeshChain(const MeshBody& body, double tolerance, int profileStations) {
+namespace {
+
+struct MeasuredProfile {
+  Vec3 axisBody;
+  RevolutionProfile profile;
+};
+
+// The symmetry axis and r(x) of a mesh of revolution, or std::invalid_argument saying why
+// it has none.
+MeasuredProfile measureProfile(const MeshBody& body, int profileStations) {
   const auto axis = symmetryAxis(body.principal);
   if (!axis)
     throw std::invalid_argument("mesh is not a body of revolution (no two principal moments agree "
                                 "to 1e-3), so it has no sphere-chain model");
-  MeshChainFit out;
+  MeasuredProfile out;
   out.axisBody = *axis;
   const MeshRadiusProfile measured =
       meshRadiusProfile(*body.shape->mesh, Vec3::Zero(), out.axisBody, profileStations);
@@ -36,9 +45,31 @@ MeshChainFit makeMeshChain(const MeshBody& body, double tolerance, int profileSt
                                 figure + " out of round (fins or flats), so it has no sphere-chain model");
   }
   out.profile = measured.profile;
+  return out;
+}
+
+}  // namespace
+
+MeshChainFit makeMeshChain(const MeshBody& body, double tolerance, int profileStations) {
+  const MeasuredProfile measured = measureProfile(body, profileStations);
+  MeshChainFit out;
+  out.axisBody = measured.axisBody;
+  out.profile = measured.profile;
   out.fit = chainFromProfileTolerance(out.profile, tolerance);
   const Mat3 frame = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitX(), out.axisBody).toRotationMatrix();
   out.shape = makeChainShape(out.fit.chain, frame, Vec3::Zero());
+  return out;
+}
+
+MeshCanalFit makeMeshCanal(const MeshBody& body, double tolerance, int profileStations) {
+  const MeasuredProfile measured = measureProfile(body, profileStations);
+  MeshCanalFit out;
+  out.axisBody = measured.axisBody;
+  out.profile = measured.profile;
+  CanalSurface canal = canalFromProfile(out.profile, tolerance);
+  out.sideDeviation = canal.sideDeviation;
+  const Mat3 frame = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitX(), out.axisBody).toRotationMatrix();
+  out.shape = makeCanalShape(std::move(canal), frame, Vec3::Zero());
   return out;
 }
 

@@ -37,4 +37,16 @@ struct MeshChainFit {
 // `body` is the result of makeMeshBody for the same mesh.
 MeshChainFit makeMeshChain(const MeshBody& body, double tolerance, int profileStations = 256);
 
+struct MeshCanalFit {
+  std::shared_ptr<const Shape> shape;  // ElementModel::kCanal
+  double sideDeviation = 0.0;          // canalDeviation from the measured profile, m
+  Vec3 axisBody;
+  RevolutionProfile profile;
+};
+
+// The canal surface of a mesh of revolution (geometry/canal_surface.h) from the same
+// measured profile as makeMeshChain, held to `tolerance` (m) against it. Throws
+// std::invalid_argument as makeMeshChain does, or when the canal misses the tolerance.
+MeshCanalFit makeMeshCanal(const MeshBody& body, double tolerance, int profileStations = 256);
+
 }  // namespace scatter

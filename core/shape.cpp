@@ -12,6 +12,7 @@ const FclGeometry& Shape::fclGeometry() const {
       // In the chain's own frame; the caller composes chainFrameBody into the pose.
       fcl_ = std::make_unique<FclGeometry>(FclGeometry::fromChain(chain));
     }
+    fclBuilt_.store(true, std::memory_order_release);
   });
   return *fcl_;
 }
@@ -40,14 +41,36 @@ std::shared_ptr<const Shape> makeChainShape(SphereChain chain, const Mat3& frame
   return shape;
 }
 
+std::shared_ptr<const Shape> makeCanalShape(CanalSurface canal, const Mat3& frameBody,
+                                            const Vec3& originBody) {
+  auto shape = std::make_shared<Shape>();
+  shape->model = ElementModel::kCanal;
+  shape->chainFrameBody = frameBody;
+  shape->chainOriginBody = originBody;
+  shape->boundingSphere = canalBoundingSphere(canal);
+  shape->boundingSphere.centerBody = originBody + frameBody * shape->boundingSphere.centerBody;
+  shape->boundingCylinder = canalBoundingCylinder(canal);
+  shape->boundingCylinder.centerBody = originBody + frameBody * shape->boundingCylinder.centerBody;
+  shape->boundingCylinder.axisBody = frameBody.col(0);
+  shape->chain = canalChain(canal, kCanalFclSpheres);
+  shape->canal = std::move(canal);
+  return shape;
+}
+
 std::shared_ptr<const Shape> makeMeshShape(TriangleMesh meshBody, const Mat3& principalAxesBody,
                                            BvhKind bvhKind) {
+  return makeMeshShape(std::make_shared<const TriangleMesh>(std::move(meshBody)),
+                       principalAxesBody, bvhKind);
+}
+
+std::shared_ptr<const Shape> makeMeshShape(std::shared_ptr<const TriangleMesh> meshBody,
+                                           const Mat3& principalAxesBody, BvhKind bvhKind) {
   auto shape = std::make_shared<Shape>();
   shape->model = ElementModel::kMesh;
-  shape->boundingSphere = meshBoundingSphere(meshBody);
-  shape->boundingCylinder = tightestPrincipalCylinder(meshBody, principalAxesBody);
+  shape->boundingSphere = meshBoundingSphere(*meshBody);
+  shape->boundingCylinder = tightestPrincipalCylinder(*meshBody, principalAxesBody);
   shape->bvhKind = bvhKind;
-  shape->mesh = std::make_shared<const TriangleMesh>(std::move(meshBody));
+  shape->mesh = std::move(meshBody);
   return shape;
 }
 

@@ -689,6 +689,7 @@ CanalSurface canalFromProfile(const RevolutionProfile& profile, double tolerance
   canal.maxRadius = maxRho * (1.0 + tolerance::kBoundingInflation);
 
   const double deviation = canalDeviation(profile, canal);
+  canal.sideDeviation = deviation;
   if (deviation > tolerance) {
     char text[200];
     std::snprintf(text, sizeof text,
@@ -732,12 +733,18 @@ double canalDeviation(const RevolutionProfile& profile, const CanalSurface& cana
     return std::max(0.0, std::min(best, gap(px, pr, 0.5 * (lo + hi))));
   };
   double deviation = 0.0;
-  constexpr int kPerElement = 64;
+  // About 4096 samples over the whole boundary, at least 8 per element.
+  double perimeter = 0.0;
+  for (const Element& el : curve.elements)
+    perimeter += std::hypot(curve.vertices[el.v1].x - curve.vertices[el.v0].x,
+                            curve.vertices[el.v1].r - curve.vertices[el.v0].r);
   for (const Element& el : curve.elements) {
     const Point2& p = curve.vertices[el.v0];
     const Point2& q = curve.vertices[el.v1];
-    for (int i = 0; i <= kPerElement; ++i) {
-      const double u = static_cast<double>(i) / kPerElement;
+    const int perElement = std::max(
+        8, static_cast<int>(4096.0 * std::hypot(q.x - p.x, q.r - p.r) / perimeter));
+    for (int i = 0; i <= perElement; ++i) {
+      const double u = static_cast<double>(i) / perElement;
       double x, r;
       if (!el.arc) {
         x = p.x + u * (q.x - p.x);

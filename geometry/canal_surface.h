@@ -58,6 +58,8 @@ struct CanalSurface {
   // the boundary of a convex region is concave), and then the contact minimisation is convex
   // and its one local minimum is the global one.
   bool concaveRadius = true;
+  // canalDeviation from the profile it was built from (canalFromProfile), m; 0 otherwise.
+  double sideDeviation = 0.0;
 
   double s0() const { return knots.front(); }
   double s1() const { return knots.back(); }

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
+#include "geometry/canal_surface.h"
 #include "geometry/revolution_profile.h"
 #include "geometry/sphere_chain.h"
 #include "core/mesh_body.h"
@@ -254,7 +255,25 @@ struct GeometryInput {
   std::shared_ptr<const MeshBody> meshBody;
   std::shared_ptr<const Shape> meshShape;
   bool meshClosed = false;
+  // The element model ("chain", "canal" or "mesh", after "auto" chose); a revolution's canal.
+  std::string model = "chain";
+  std::optional<CanalSurface> canal;
+  std::optional<double> canalDeviation;
 };
+
+// "model": "auto" (issue 4 item 3): the cheapest element model that meets the tolerance.
+// Error orders: a chain's surface deviation falls as N^-2 (the bump depth d^2/(8 rho) of
+// model.md section 2, d = L/N), so a tolerance t needs N ~ L/sqrt(8 rho t) spheres; the
+// canal's deviation does not depend on a resolution (only corners and flat-end rims, which
+// no chain does better: the chain is inside the canal), so whenever a chain meets t the
+// canal does too. Costs: CPU time per near-contact pair of two 0.30 m submunitions
+// (bench/canal_bench.cpp, scatter_canal_bench, 2026-12-14, the shared 2-core VM):
+//   chain  N = 4: 25 ns, 12: 63 ns, 32: 307 ns, 64: 1030 ns, 128: 3266 ns (about N^1.7)
+//   canal  421 ns, flat in t;  FCL mesh-mesh 16 x 18 tessellation: 85 us
+// The chain is cheaper up to N = 38 (interpolated between 32 and 64 on that power law):
+// auto takes the chain when at most kAutoChainMaxSpheres spheres meet t, else the canal, and
+// a mesh that is not a body of revolution stays a mesh (no other model fits it).
+constexpr int kAutoChainMaxSpheres = 38;
 
 // Meshes read so far in this scene, by resolved path and scale: a file is imported, checked
 // and given its mass properties once however many bodies or geometries use it.
@@ -271,8 +290,28 @@ BvhKind readBvhKind(const Reader& in, const Json& g, const std::string& gpath) {
   in.fail(key, "unknown bounding volume " + clip(Json(name).dump()) + " (expected obbrss, rss or kios)");
 }
 
+// The geometry's own `tolerance`, else the scene's top-level one (key "tolerance"), else none.
+struct ToleranceInput {
+  std::optional<double> value;
+  std::string key;  // the key it came from, for messages
+};
+ToleranceInput readTolerance(const Reader& in, const Json& g, const std::string& gpath,
+                             std::optional<double> sceneTolerance) {
+  ToleranceInput out;
+  if (const Json* t = in.find(g, "tolerance")) {
+    out.key = field(gpath, "tolerance");
+    out.value = in.positive(*t, out.key);
+  } else if (sceneTolerance) {
+    out.key = "tolerance";
+    out.value = sceneTolerance;
+  } else {
+    out.key = field(gpath, "tolerance");
+  }
+  return out;
+}
+
 void readMeshGeometry(const Reader& in, const Json& g, const std::string& gpath, MeshCache& meshes,
-                      GeometryInput& geo) {
+                      std::optional<double> sceneTolerance, GeometryInput& geo) {
   const std::string fileKey = field(gpath, "file");
   const std::string relative = in.string(in.require(g, gpath, "file"), fileKey);
   if (relative.empty()) in.fail(fileKey, "is empty");
@@ -309,25 +348,64 @@ void readMeshGeometry(const Reader& in, const Json& g, const std::string& gpath,
   const Json* modelJson = in.find(g, "model");
   const std::string modelKey = field(gpath, "model");
   const std::string model = modelJson ? in.string(*modelJson, modelKey) : std::string("mesh");
+  auto meshItself = [&] {
+    geo.model = "mesh";
+    // Another BVH kind of the same file shares its triangles (no second copy).
+    geo.meshShape = bvh == body->shape->bvhKind
+                        ? body->shape
+                        : makeMeshShape(body->shape->mesh, body->principal.axes, bvh);
+  };
   if (model == "mesh") {
     if (in.find(g, "tolerance"))
-      in.fail(field(gpath, "tolerance"), "applies to \"model\": \"chain\" only");
-    geo.meshShape = bvh == body->shape->bvhKind ? body->shape
-                                                : makeMeshShape(*body->shape->mesh,
-                                                                body->principal.axes, bvh);
+      in.fail(field(gpath, "tolerance"),
+              "applies to \"model\": \"chain\", \"canal\" or \"auto\" only");
+    meshItself();
     return;
   }
-  if (model != "chain")
-    in.fail(modelKey, "unknown model " + clip(Json(model).dump()) + " (expected mesh or chain)");
-  if (!closed) in.fail(modelKey, "a chain needs a closed mesh (this one is open)");
-  const std::string tkey = field(gpath, "tolerance");
-  const double tolerance = in.positive(in.require(g, gpath, "tolerance"), tkey);
-  try {
-    const MeshChainFit fit = makeMeshChain(*body, tolerance);
+  if (model != "chain" && model != "canal" && model != "auto")
+    in.fail(modelKey, "unknown model " + clip(Json(model).dump()) +
+                          " (expected mesh, chain, canal or auto)");
+  if (!closed) {
+    if (model == "auto") return meshItself();  // only the mesh itself fits an open mesh
+    in.fail(modelKey, "a " + model + " needs a closed mesh (this one is open)");
+  }
+  const ToleranceInput tolerance = readTolerance(in, g, gpath, sceneTolerance);
+  if (!tolerance.value)
+    in.fail(tolerance.key, "missing: \"model\": \"" + model +
+                               "\" needs a tolerance (m), here or at the scene's top level");
+  auto useChain = [&] {
+    const MeshChainFit fit = makeMeshChain(*body, *tolerance.value);
+    geo.model = "chain";
     geo.meshShape = fit.shape;
     geo.chain = fit.fit.chain;
     geo.deviation = fit.fit.maxDeviation;
     geo.sideDeviation = fit.fit.sideDeviation;
+  };
+  auto useCanal = [&](const MeshCanalFit& fit) {
+    geo.model = "canal";
+    geo.meshShape = fit.shape;
+    geo.canalDeviation = fit.sideDeviation;
+  };
+  try {
+    if (model == "chain") return useChain();
+    if (model == "canal") return useCanal(makeMeshCanal(*body, *tolerance.value));
+    // auto: a mesh that is not a body of revolution stays a mesh; otherwise the rule above.
+    std::optional<MeshCanalFit> canal;
+    try {
+      canal = makeMeshCanal(*body, *tolerance.value);
+    } catch (const std::invalid_argument& e) {
+      if (std::string(e.what()).find("not a body of revolution") != std::string::npos)
+        return meshItself();
+      throw;
+    }
+    if (chainFromProfile(canal->profile, kAutoChainMaxSpheres).sideDeviation <= *tolerance.value) {
+      useChain();
+      if (geo.chain.size() <= kAutoChainMaxSpheres) return;
+    }
+    useCanal(*canal);
+    geo.chain = SphereChain();
+    geo.deviation.reset();
+    geo.sideDeviation.reset();
   } catch (const std::invalid_argument& e) {
     in.fail(modelKey, e.what());
   }
@@ -390,7 +468,7 @@ ChainFit fitToTolerance(const Reader& in, const RevolutionProfile& profile, doub
 }
 
 GeometryInput readGeometry(const Reader& in, const Json& body, const std::string& path,
-                           MeshCache& meshes) {
+                           MeshCache& meshes, std::optional<double> sceneTolerance) {
   const std::string gpath = field(path, "geometry");
   const Json& g = in.object(in.require(body, path, "geometry"), gpath);
   GeometryInput geo;
@@ -432,11 +510,41 @@ GeometryInput readGeometry(const Reader& in, const Json& body, const std::string
       in.fail(key, e.what());
     }
     const Json* count = in.find(g, "spheres");
-    const Json* tolerance = in.find(g, "tolerance");
-    if (count && tolerance)
+    if (count && in.find(g, "tolerance"))
       in.fail(field(gpath, "spheres"), "give either spheres or tolerance, not both");
-    if (!count && !tolerance)
-      in.fail(field(gpath, "spheres"), "missing: give spheres (a count) or tolerance (m)");
+    const std::string modelKey = field(gpath, "model");
+    const Json* modelJson = in.find(g, "model");
+    const std::string model = modelJson ? in.string(*modelJson, modelKey) : std::string("chain");
+    if (model != "chain" && model != "canal" && model != "auto")
+      in.fail(modelKey, "unknown model " + clip(Json(model).dump()) +
+                            " (expected chain, canal or auto)");
+    if (model != "chain" && count)
+      in.fail(field(gpath, "spheres"), "applies to \"model\": \"chain\" only (a " + model +
+                                           " is held to a tolerance: give tolerance instead)");
+    const ToleranceInput tolerance = readTolerance(in, g, gpath, sceneTolerance);
+    if (!count && !tolerance.value)
+      in.fail(model == "chain" ? field(gpath, "spheres") : tolerance.key,
+              model == "chain"
+                  ? "missing: give spheres (a count) or tolerance (m), or a top-level tolerance"
+                  : "missing: \"model\": \"" + model +
+                        "\" needs a tolerance (m), here or at the scene's top level");
+    // The canal to the tolerance, with geometry's refusal said as this key's problem.
+    auto canalFit = [&] {
+      try {
+        return canalFromProfile(geo.profile, *tolerance.value);
+      } catch (const std::invalid_argument& e) {
+        in.fail(tolerance.key, e.what());
+      }
+    };
+    bool chain = model == "chain";
+    if (model == "auto")
+      chain = chainFromProfile(geo.profile, kAutoChainMaxSpheres).sideDeviation <= *tolerance.value;
+    if (!chain) {
+      geo.model = "canal";
+      geo.canal = canalFit();
+      geo.canalDeviation = geo.canal->sideDeviation;
+      return geo;
+    }
     ChainFit fit;
     if (count) {
       const std::string ckey = field(gpath, "spheres");
@@ -452,14 +560,19 @@ GeometryInput readGeometry(const Reader& in, const Json& body, const std::string
         in.fail(ckey, e.what());
       }
     } else {
-      const std::string tkey = field(gpath, "tolerance");
-      fit = fitToTolerance(in, geo.profile, in.positive(*tolerance, tkey), tkey);
+      fit = fitToTolerance(in, geo.profile, *tolerance.value, tolerance.key);
+    }
+    if (model == "auto" && fit.chain.size() > kAutoChainMaxSpheres) {
+      geo.model = "canal";
+      geo.canal = canalFit();
+      geo.canalDeviation = geo.canal->sideDeviation;
+      return geo;
     }
     geo.chain = std::move(fit.chain);
     geo.deviation = fit.maxDeviation;
     geo.sideDeviation = fit.sideDeviation;
   } else if (geo.type == "mesh") {
-    readMeshGeometry(in, g, gpath, meshes, geo);
+    readMeshGeometry(in, g, gpath, meshes, sceneTolerance, geo);
   } else {
     in.fail(typeKey, "unknown geometry type " + clip(Json(geo.type).dump()) +
                          " (expected sphere, sphere_chain, revolution or mesh)");
@@ -558,7 +671,8 @@ struct ShapeCache {
   std::map<std::pair<std::string, double>, std::shared_ptr<const Shape>> shapes;  // and shift
 };
 
-SceneBody readBody(Reader& in, const Json& v, const std::string& path, ShapeCache& cache) {
+SceneBody readBody(Reader& in, const Json& v, const std::string& path, ShapeCache& cache,
+                   std::optional<double> sceneTolerance) {
   in.setBody("");
   in.object(v, path);
   SceneBody body;
@@ -571,7 +685,9 @@ SceneBody readBody(Reader& in, const Json& v, const std::string& path, ShapeCach
   const std::string geometryKey = geometryJson ? geometryJson->dump() : std::string();
   auto cached = cache.geometries.find(geometryKey);
   if (cached == cache.geometries.end())
-    cached = cache.geometries.emplace(geometryKey, readGeometry(in, v, path, cache.meshes)).first;
+    cached = cache.geometries
+                 .emplace(geometryKey, readGeometry(in, v, path, cache.meshes, sceneTolerance))
+                 .first;
   const GeometryInput& geo = cached->second;
   const MassInput mass = readMass(in, v, path, geo);
   body.geometryType = geo.type;
@@ -579,12 +695,16 @@ SceneBody readBody(Reader& in, const Json& v, const std::string& path, ShapeCach
   body.originShiftX = mass.shift;
   auto& shape = cache.shapes[{geometryKey, mass.shift}];
   if (!shape && geo.meshShape) shape = geo.meshShape;
+  // A canal keeps its s from the profile's x; the shift to the c.g. is its frame's origin.
+  if (!shape && geo.canal) shape = makeCanalShape(*geo.canal, Mat3::Identity(), Vec3(mass.shift, 0, 0));
   if (!shape)
     shape = makeChainShape(mass.shift != 0.0 ? shiftedChain(geo.chain, mass.shift) : geo.chain);
   body.shape = shape;
   body.sphereCount = body.shape->model == ElementModel::kSphereChain ? body.shape->chain.size() : 0;
+  body.model = geo.type == "sphere" || geo.type == "sphere_chain" ? "chain" : geo.model;
   body.chainDeviation = geo.deviation;
   body.chainSideDeviation = geo.sideDeviation;
+  body.canalDeviation = geo.canalDeviation;
 
   BodyState& s = body.initial;
   s.positionInertial = in.optionalVec3(v, path, "position");
@@ -649,13 +769,16 @@ Scene parseScene(const std::string& text, const std::filesystem::path& file) {
       in.fail("output_interval", "must not be negative, got " + formatDouble(scene.outputInterval));
   }
 
+  if (const Json* tolerance = in.find(root, "tolerance"))
+    scene.tolerance = in.positive(*tolerance, "tolerance");
+
   const Json& bodies = in.array(in.require(root, "", "bodies"), "bodies", "an array of bodies");
   if (bodies.empty()) in.fail("bodies", "is empty (a scene needs at least one body)");
   std::map<std::string, std::size_t> seen;
   ShapeCache cache;
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     const std::string path = element("bodies", i);
-    SceneBody body = readBody(in, bodies[i], path, cache);
+    SceneBody body = readBody(in, bodies[i], path, cache, scene.tolerance);
     if (const auto [it, inserted] = seen.emplace(body.name, i); !inserted)
       in.fail(field(path, "name"),
               "duplicate body name (also bodies[" + std::to_string(it->second) + "])");

@@ -49,7 +49,11 @@ struct SceneBody {
   std::shared_ptr<const Shape> shape;
   MassProperties mass;
   BodyState initial;
-  int sphereCount = 0;  // spheres in the chain
+  int sphereCount = 0;  // spheres in the chain (0 for canal and mesh models)
+  // The element model answering this body's pairs: "chain", "canal" or "mesh" (after
+  // "model": "auto" has chosen), and for a canal its side deviation from the profile, m.
+  std::string model;
+  std::optional<double> canalDeviation;
   // Revolution bodies only: the achieved deviation of the chain from the profile, m: over the
   // whole surface (ChainFit::maxDeviation, which includes the rim of a flat end that no chain
   // reaches) and along the side only (ChainFit::sideDeviation, what `tolerance` is held to).
@@ -68,6 +72,9 @@ struct Scene {
   Vec3 gravity = Vec3::Zero();
   double restitution = 1.0;
   double outputInterval = 0.0;  // s; 0: every step (the default)
+  // Top-level `tolerance` (m, surface deviation): the tolerance of every revolution or mesh
+  // geometry that needs one and sets none of its own.
+  std::optional<double> tolerance;
   std::vector<SceneBody> bodies;
 };
 
