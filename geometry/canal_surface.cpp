@@ -197,7 +197,7 @@ CanalPiece pieceOf(const ProfileCurve& c, int label, double s) {
   CanalPiece piece;
   if (label < nv) {
     const Point2& v = c.vertices[label];
-    if (v.r > 0.0) {
+    if (v.r > 1e-9 * (c.x1 - c.x0)) {
       piece.gamma = 1.0;
       piece.a = v.x;
       piece.b2 = v.r * v.r;
@@ -222,8 +222,9 @@ CanalPiece pieceOf(const ProfileCurve& c, int label, double s) {
     }
     return piece;
   }
-  // | R - |(s, 0) - C| |; a centre on the axis (a hemispherical cap) makes it linear.
-  if (el.cr == 0.0) {
+  // | R - |(s, 0) - C| |; a centre on the axis (a hemispherical cap, its centre found to
+  // rounding) makes it linear: sqrt((s - a)^2 + b^2) with b ~ 1e-17 would carry no slope.
+  if (std::abs(el.cr) <= 1e-9 * el.radius) {
     const double sign = s >= el.cx ? 1.0 : -1.0;
     const bool inside = el.radius >= std::abs(s - el.cx);
     piece.alpha = inside ? el.radius + sign * el.cx : -el.radius - sign * el.cx;
@@ -780,6 +781,7 @@ double canalDeviation(const RevolutionProfile& profile, const CanalSurface& cana
     const double s = canal.knots[k];
     const CanalRadius left = evaluate(canal.pieces[k - 1], s);
     const CanalRadius right = evaluate(canal.pieces[k], s);
+    if (!(left.slope > right.slope)) continue;  // a crease, not a rounded corner
     for (int i = 0; i <= 16; ++i)
       envelopeGap(s, right.rho, right.slope + (left.slope - right.slope) * i / 16.0);
   }

@@ -339,6 +339,90 @@ inline std::vector<BadScene> badScenes() {
   add(
       "angular_velocity_null", [](Json& s) { s["bodies"][2]["angular_velocity"] = nullptr; },
       "bodies[2].angular_velocity", "c");
+
+  // Issue 4: element models "canal" and "auto", and the top-level tolerance.
+  add(
+      "scene_tolerance_zero", [](Json& s) { s["tolerance"] = 0; }, "tolerance");
+  add(
+      "scene_tolerance_negative", [](Json& s) { s["tolerance"] = -1e-4; }, "tolerance");
+  add(
+      "scene_tolerance_mistyped", [](Json& s) { s["tolerance"] = "1 mm"; }, "tolerance");
+  add(
+      "revolution_model_unknown", [](Json& s) { s["bodies"][2]["geometry"]["model"] = "nurbs"; },
+      "bodies[2].geometry.model", "c");
+  add(
+      "revolution_model_mistyped", [](Json& s) { s["bodies"][2]["geometry"]["model"] = 2; },
+      "bodies[2].geometry.model", "c");
+  add(
+      "revolution_canal_with_spheres",
+      [](Json& s) { s["bodies"][2]["geometry"]["model"] = "canal"; },
+      "bodies[2].geometry.spheres", "c");
+  add(
+      "revolution_canal_without_tolerance",
+      [](Json& s) {
+        s["bodies"][2]["geometry"].erase("spheres");
+        s["bodies"][2]["geometry"]["model"] = "canal";
+      },
+      "bodies[2].geometry.tolerance", "c");
+  add(
+      "revolution_auto_without_tolerance",
+      [](Json& s) {
+        s["bodies"][2]["geometry"].erase("spheres");
+        s["bodies"][2]["geometry"]["model"] = "auto";
+      },
+      "bodies[2].geometry.tolerance", "c");
+  add(
+      "revolution_canal_tolerance_negative",
+      [](Json& s) {
+        s["bodies"][2]["geometry"].erase("spheres");
+        s["bodies"][2]["geometry"]["model"] = "canal";
+        s["bodies"][2]["geometry"]["tolerance"] = -1e-4;
+      },
+      "bodies[2].geometry.tolerance", "c");
+  // The profile's shoulder at x = -0.03 turns 27 degrees: every on-axis sphere family leaves
+  // 2.8e-4 m of it, so 1e-6 is out of reach of the canal, and of auto.
+  add(
+      "revolution_canal_tolerance_below_corner_rounding",
+      [](Json& s) {
+        s["bodies"][2]["geometry"].erase("spheres");
+        s["bodies"][2]["geometry"]["model"] = "canal";
+        s["bodies"][2]["geometry"]["tolerance"] = 1e-6;
+      },
+      "bodies[2].geometry.tolerance", "c");
+  add(
+      "revolution_auto_scene_tolerance_below_corner_rounding",
+      [](Json& s) {
+        s["tolerance"] = 1e-6;
+        s["bodies"][2]["geometry"].erase("spheres");
+        s["bodies"][2]["geometry"]["model"] = "auto";
+      },
+      "tolerance", "c");
+  add(
+      "mesh_canal_of_finned_body",
+      [](Json& s) {
+        s["bodies"][0]["geometry"] = {{"type", "mesh"},
+                                      {"file", SCATTER_SOURCE_DIR "/meshes/submunition-finned.stl"},
+                                      {"model", "canal"},
+                                      {"tolerance", 5e-4}};
+      },
+      "bodies[0].geometry.model", "a");
+  add(
+      "mesh_canal_without_tolerance",
+      [](Json& s) {
+        s["bodies"][0]["geometry"] = {{"type", "mesh"},
+                                      {"file", SCATTER_SOURCE_DIR "/meshes/submunition-coarse.stl"},
+                                      {"model", "canal"}};
+      },
+      "bodies[0].geometry.tolerance", "a");
+  add(
+      "mesh_model_mesh_with_tolerance",
+      [](Json& s) {
+        s["bodies"][0]["geometry"] = {{"type", "mesh"},
+                                      {"file", SCATTER_SOURCE_DIR "/meshes/submunition-coarse.stl"},
+                                      {"model", "mesh"},
+                                      {"tolerance", 5e-4}};
+      },
+      "bodies[0].geometry.tolerance", "a");
   return out;
 }
 

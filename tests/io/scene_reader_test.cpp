@@ -262,6 +262,134 @@ TEST_F(SceneReader, RevolutionToToleranceMeetsIt) {
   EXPECT_GT(chainFromProfile(p, b.sphereCount - 1).sideDeviation, 1e-3);
 }
 
+// A 0.1 m x 0.01 m capsule as a profile: hemispherical ends sampled at 16 points each (the
+// canal takes them as arcs), no corner, so the canal meets any tolerance above its sampling.
+Json capsuleProfile() {
+  Json p = Json::array();
+  for (int k = 0; k <= 16; ++k) {
+    const double a = kPi / 2 * (1.0 - k / 16.0);  // from the tip (angle pi/2) to the side
+    p.push_back({-0.04 - 0.01 * std::sin(a), 0.01 * std::cos(a)});
+  }
+  for (int k = 0; k <= 16; ++k) {
+    const double a = kPi / 2 * k / 16.0;
+    p.push_back({0.04 + 0.01 * std::sin(a), 0.01 * std::cos(a)});
+  }
+  p[0][1] = 0.0;
+  p[p.size() - 1][1] = 0.0;
+  return p;
+}
+
+TEST_F(SceneReader, RevolutionAsCanalMeetsItsTolerance) {
+  Json scene = scatter::testing::baseScene();
+  Json& g = scene["bodies"][2]["geometry"];
+  g.erase("spheres");
+  g["model"] = "canal";
+  g["tolerance"] = 5e-4;
+  const SceneBody b = read(scene).bodies[2];
+  EXPECT_EQ(b.model, "canal");
+  ASSERT_EQ(b.shape->model, ElementModel::kCanal);
+  ASSERT_TRUE(b.canalDeviation.has_value());
+  EXPECT_LE(*b.canalDeviation, 5e-4);
+  // The shoulder's rounding, rho (1/cos(theta/2) - 1) with theta = atan(1/2), rho the sphere
+  // touching both sides (0.01 cos... within 1% of 0.01): the canal's deviation is that.
+  EXPECT_NEAR(*b.canalDeviation, 0.01 * (1 / std::cos(0.5 * std::atan(0.5)) - 1), 2e-5);
+  EXPECT_EQ(b.sphereCount, 0);
+  EXPECT_FALSE(b.chainDeviation.has_value());
+}
+
+TEST_F(SceneReader, TopLevelToleranceAppliesWhereABodySetsNone) {
+  Json scene = scatter::testing::baseScene();
+  scene["tolerance"] = 1e-3;
+  scene["bodies"][2]["geometry"].erase("spheres");
+  scene["bodies"][2]["geometry"]["profile"] = {{-0.05, 0.0}, {-0.03, 0.01}, {0.03, 0.01}, {0.05, 0.0}};
+  Json own = scene;
+  own.erase("tolerance");
+  own["bodies"][2]["geometry"]["tolerance"] = 1e-3;
+  const Scene fromTop = read(scene), fromOwn = read(own);
+  EXPECT_EQ(*fromTop.tolerance, 1e-3);
+  EXPECT_FALSE(fromOwn.tolerance.has_value());
+  EXPECT_EQ(fromTop.bodies[2].sphereCount, fromOwn.bodies[2].sphereCount);
+  EXPECT_EQ(fromTop.bodies[2].shape->chain.x, fromOwn.bodies[2].shape->chain.x);
+  // A body's own tolerance wins over the scene's.
+  Json both = scene;
+  both["bodies"][2]["geometry"]["tolerance"] = 5e-3;
+  EXPECT_LT(read(both).bodies[2].sphereCount, fromTop.bodies[2].sphereCount);
+  // An explicit sphere count is kept whatever the scene's tolerance.
+  Json counted = scene;
+  counted["bodies"][2]["geometry"]["spheres"] = 5;
+  EXPECT_EQ(read(counted).bodies[2].sphereCount, 5);
+}
+
+TEST_F(SceneReader, AutoTakesTheChainWhileFewSpheresMeetTheToleranceElseTheCanal) {
+  Json scene = scatter::testing::baseScene();
+  Json& g = scene["bodies"][2]["geometry"];
+  g.erase("spheres");
+  g["profile"] = capsuleProfile();
+  g["model"] = "auto";
+  // Bump depth d^2/(8 rho) = t: 2e-3 needs d = 0.013 m, 8 spheres on 0.1 m: the chain.
+  g["tolerance"] = 2e-3;
+  const SceneBody loose = read(scene).bodies[2];
+  EXPECT_EQ(loose.model, "chain");
+  EXPECT_EQ(loose.shape->model, ElementModel::kSphereChain);
+  EXPECT_LE(loose.sphereCount, 38);
+  // 1e-5 needs d = 0.9 mm, about 110 spheres: beyond the 38 where the chain's cost passes
+  // the canal's (io/scene.cpp), so the canal.
+  g["tolerance"] = 1e-5;
+  const SceneBody tight = read(scene).bodies[2];
+  EXPECT_EQ(tight.model, "canal");
+  EXPECT_EQ(tight.shape->model, ElementModel::kCanal);
+  EXPECT_LE(*tight.canalDeviation, 1e-5);
+  EXPECT_GT(chainFromProfile({[] {
+                               RevolutionProfile p;
+                               for (const auto& q : capsuleProfile()) p.points.push_back({q[0], q[1]});
+                               return p;
+                             }()},
+                             38)
+                .sideDeviation,
+            1e-5);
+}
+
+TEST_F(SceneReader, MeshModelsCanalAndAuto) {
+  const std::string coarse = SCATTER_SOURCE_DIR "/meshes/submunition-coarse.stl";
+  const std::string finned = SCATTER_SOURCE_DIR "/meshes/submunition-finned.stl";
+  Json scene = scatter::testing::baseScene();
+  scene["bodies"][0]["geometry"] = {{"type", "mesh"}, {"file", coarse}, {"model", "canal"},
+                                    {"tolerance", 2e-3}};
+  scene["bodies"][1]["geometry"] = {{"type", "mesh"}, {"file", finned}, {"model", "auto"}};
+  scene["bodies"][1].erase("density");
+  scene["bodies"][1]["mass"] = 0.5;
+  scene["bodies"][1]["inertia"] = {1e-4, 1e-3, 1e-3};
+  scene["tolerance"] = 2e-3;
+  const Scene s = read(scene);
+  EXPECT_EQ(s.bodies[0].model, "canal");
+  EXPECT_EQ(s.bodies[0].shape->model, ElementModel::kCanal);
+  EXPECT_LE(*s.bodies[0].canalDeviation, 2e-3);
+  EXPECT_EQ(s.bodies[1].model, "mesh");  // fins: not a body of revolution
+  EXPECT_EQ(s.bodies[1].shape->model, ElementModel::kMesh);
+}
+
+TEST_F(SceneReader, AMeshFileIsReadOnceAndItsTrianglesShared) {
+  const std::string coarse = SCATTER_SOURCE_DIR "/meshes/submunition-coarse.stl";
+  Json scene = scatter::testing::baseScene();
+  for (int i = 0; i < 3; ++i) {
+    scene["bodies"][i].erase("density");
+    scene["bodies"][i]["mass"] = 0.5;
+    scene["bodies"][i]["inertia"] = {1e-4, 1e-3, 1e-3};
+  }
+  // Three geometry objects, three texts: the default BVH, another kind, and a scale-1 alias.
+  scene["bodies"][0]["geometry"] = {{"type", "mesh"}, {"file", coarse}};
+  scene["bodies"][1]["geometry"] = {{"type", "mesh"}, {"file", coarse}, {"bvh", "rss"}};
+  scene["bodies"][2]["geometry"] = {{"type", "mesh"}, {"file", coarse}, {"scale", 1.0}};
+  const Scene s = read(scene);
+  ASSERT_EQ(s.bodies[0].shape->model, ElementModel::kMesh);
+  EXPECT_EQ(s.bodies[0].shape->mesh.get(), s.bodies[1].shape->mesh.get());
+  EXPECT_EQ(s.bodies[0].shape.get(), s.bodies[2].shape.get());
+  EXPECT_NE(s.bodies[0].shape.get(), s.bodies[1].shape.get());
+  EXPECT_EQ(s.bodies[1].shape->bvhKind, BvhKind::kRss);
+  // Reading builds no BVH: that waits for a pair that passes the prefilters.
+  for (const SceneBody& b : s.bodies) EXPECT_FALSE(b.shape->fclGeometryBuilt());
+}
+
 TEST_F(SceneReader, ErrorMessageFormat) {
   Json scene = scatter::testing::baseScene();
   scene["bodies"][1]["geometry"]["spheres"][0][1] = 0;
