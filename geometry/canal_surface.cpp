@@ -270,12 +270,13 @@ struct Family {
   bool concave;
   Vec3 origin;
   Vec3 axis;
+  double discStart = 0.0, discEnd = 0.0;  // flat-end disc radii (0: none)
 };
 
 Family familyOf(const CanalPlacement& p) {
   const CanalSurface& c = *p.canal;
   return {c.knots.data(), c.pieces.data(), c.pieceCount(), c.maxRadius, c.concaveRadius,
-          p.origin, p.axis};
+          p.origin, p.axis, c.flatStartRadius, c.flatEndRadius};
 }
 
 struct Eval {
@@ -543,6 +544,93 @@ void centreOfValley(const Problem& P, Minimum& m) {
   m.e = P.at(m.s, m.ka, m.t, m.kb);
 }
 
+// A flat-end disc of one family (centre, outward unit normal, radius; relative to the
+// other family's origin frame as Problem::d is) against the other family's spheres.
+struct Disc {
+  Vec3 centre;
+  Vec3 outward;
+  double radius;
+};
+
+// The disc's point nearest to x, and the signed distance of x from the disc's plane.
+Vec3 nearestOnDisc(const Disc& disc, const Vec3& x, double& height) {
+  const Vec3 r = x - disc.centre;
+  height = r.dot(disc.outward);
+  const Vec3 inPlane = r - height * disc.outward;
+  const double q = inPlane.norm();
+  return q <= disc.radius ? Vec3(disc.centre + inPlane) : Vec3(disc.centre + (disc.radius / q) * inPlane);
+}
+
+struct DiscGap {
+  double gap = std::numeric_limits<double>::infinity();
+  double t = 0.0;
+  Vec3 nearest = Vec3::Zero(), direction = Vec3::UnitZ();  // disc point; unit, disc to sphere
+  double rho = 0.0;
+};
+
+// min over t in the family's box of dist(c(t), disc) - rho(t): a coarse grid, then golden
+// section about its best node (convex for a concave rho, so the bracket holds the minimum).
+// Centres past the disc's plane and inside its radius count their signed distance, down to
+// one disc radius behind the face.
+DiscGap discAgainstFamily(const Disc& disc, const Family& F, const Vec3& familyOrigin) {
+  const double t0 = F.knots[0], t1 = F.knots[F.count];
+  auto at = [&](double t, DiscGap& out) {
+    const Vec3 c = familyOrigin + t * F.axis;
+    double height = 0.0;
+    const Vec3 p = nearestOnDisc(disc, c, height);
+    const Vec3 r = c - p;
+    const double distance = r.norm();
+    const bool inFace = (p - disc.centre).norm() < disc.radius * (1.0 - 1e-12);
+    const double rho = evaluate(F.pieces[pieceIndex(F.knots, F.count, t)], t).rho;
+    // A centre past the face's plane, inside its radius, is inside the body behind the face:
+    // its signed distance -|height| keeps the depth continuous through the face (a nose tip
+    // past it, whose spheres shrink to nothing), down to one disc radius behind; deeper the
+    // disc has nothing to say (it is a face of a solid, not a slab) and the spheres answer.
+    if (inFace && height < 0.0)
+      out.gap = height >= -disc.radius ? height - rho : std::numeric_limits<double>::infinity();
+    else
+      out.gap = distance - rho;
+    out.t = t;
+    out.nearest = p;
+    out.rho = rho;
+    out.direction = inFace || !(distance > 0.0) ? disc.outward : Vec3(r / distance);
+    return out.gap;
+  };
+  DiscGap best, trial;
+  constexpr int kGrid = 16;
+  for (int i = 0; i <= kGrid; ++i) {
+    at(t0 + (t1 - t0) * i / kGrid, trial);
+    if (trial.gap < best.gap) best = trial;
+  }
+  if (t1 > t0) {
+    const double h = (t1 - t0) / kGrid;
+    double lo = std::max(t0, best.t - h), hi = std::min(t1, best.t + h);
+    const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+    double m1 = hi - phi * (hi - lo), m2 = lo + phi * (hi - lo);
+    DiscGap g1, g2;
+    at(m1, g1);
+    at(m2, g2);
+    for (int i = 0; i < 60 && hi - lo > 1e-15 * (t1 - t0); ++i) {
+      if (g1.gap <= g2.gap) {
+        hi = m2;
+        m2 = m1;
+        g2 = g1;
+        m1 = hi - phi * (hi - lo);
+        at(m1, g1);
+      } else {
+        lo = m1;
+        m1 = m2;
+        g1 = g2;
+        m2 = lo + phi * (hi - lo);
+        at(m2, g2);
+      }
+    }
+    if (g1.gap < best.gap) best = g1;
+    if (g2.gap < best.gap) best = g2;
+  }
+  return best;
+}
+
 // The contact of two families (B's origin the frame of pointFromB), or none.
 std::optional<ElementContact> familyContact(const Family& A, const Family& B) {
   const double s0 = A.knots[0], s1 = A.knots[A.count];
@@ -574,6 +662,43 @@ std::optional<ElementContact> familyContact(const Family& A, const Family& B) {
   }
   const double sin2 = A.axis.cross(B.axis).squaredNorm();
   if (sin2 <= tolerance::kParallelAxesSin2) centreOfValley(P, best);
+
+  // Flat-end discs of each body against the other's spheres, all relative to B's origin.
+  std::optional<ElementContact> discContact;
+  double discGap = best.e.f;
+  auto tryDisc = [&](const Family& owner, const Family& other, double s, double radius,
+                     double outwardSign, bool ownerIsA) {
+    if (!(radius > 0.0)) return;
+    const Vec3 ownerOrigin = ownerIsA ? P.d : Vec3::Zero();
+    const Vec3 otherOrigin = ownerIsA ? Vec3::Zero() : P.d;
+    const Disc disc{ownerOrigin + s * owner.axis, outwardSign * owner.axis, radius};
+    // Cull: the other's spheres all lie within maxRadius of its axis segment.
+    const double t0 = other.knots[0], t1 = other.knots[other.count];
+    const double along = std::clamp((disc.centre - otherOrigin).dot(other.axis), t0, t1);
+    if ((disc.centre - otherOrigin - along * other.axis).norm() > radius + other.maxRadius)
+      return;
+    const DiscGap g = discAgainstFamily(disc, other, otherOrigin);
+    if (!(g.gap < discGap)) return;
+    discGap = g.gap;
+    ElementContact c;
+    c.depth = -g.gap;
+    c.touchingPairs = 1;
+    // direction: from the disc to the sphere's centre, the disc owner's outward normal there.
+    c.normal = ownerIsA ? Vec3(-g.direction) : g.direction;
+    const Vec3 onDisc = g.nearest;  // relative to B's origin
+    c.pointFromB = ownerIsA ? Vec3(onDisc + 0.5 * c.depth * c.normal)
+                            : Vec3(onDisc - 0.5 * c.depth * c.normal);
+    discContact = c;
+  };
+  tryDisc(A, B, A.knots[0], A.discStart, -1.0, true);
+  tryDisc(A, B, A.knots[A.count], A.discEnd, 1.0, true);
+  tryDisc(B, A, B.knots[0], B.discStart, -1.0, false);
+  tryDisc(B, A, B.knots[B.count], B.discEnd, 1.0, false);
+  if (discContact) {
+    if (discGap > 0.0) return std::nullopt;
+    discContact->point = B.origin + discContact->pointFromB;
+    return discContact;
+  }
   if (best.e.f > 0.0) return std::nullopt;
 
   ElementContact contact;
@@ -688,6 +813,8 @@ CanalSurface canalFromProfile(const RevolutionProfile& profile, double tolerance
       maxRho = std::max(maxRho, evaluate(p, p.a).rho);
   }
   canal.maxRadius = maxRho * (1.0 + tolerance::kBoundingInflation);
+  canal.flatStartRadius = curve.r0;
+  canal.flatEndRadius = curve.r1;
 
   const double deviation = canalDeviation(profile, canal);
   canal.sideDeviation = deviation;
@@ -812,7 +939,8 @@ BoundingCylinder canalBoundingCylinder(const CanalSurface& canal) {
   cylinder.centerBody = Vec3(0.5 * (lo + hi), 0.0, 0.0);
   cylinder.axisBody = Vec3::UnitX();
   cylinder.length = (hi - lo) * grow;
-  cylinder.radius = canal.maxRadius * grow;
+  // A flat end's disc may be wider than any sphere (a cone's base).
+  cylinder.radius = std::max({canal.maxRadius, canal.flatStartRadius, canal.flatEndRadius}) * grow;
   return cylinder;
 }
 
@@ -825,6 +953,8 @@ BoundingSphere canalBoundingSphere(const CanalSurface& canal) {
   double radius = 0.0;
   for (double s : canal.knots) radius = std::max(radius, std::abs(s - c) + canalRadius(canal, s).rho);
   if (c > canal.s0() && c < canal.s1()) radius = std::max(radius, canalRadius(canal, c).rho);
+  radius = std::max({radius, std::hypot(canal.s0() - c, canal.flatStartRadius),
+                     std::hypot(canal.s1() - c, canal.flatEndRadius)});
   BoundingSphere sphere;
   sphere.centerBody = Vec3(c, 0.0, 0.0);
   sphere.radius = radius * (1.0 + tolerance::kBoundingInflation);
@@ -848,13 +978,15 @@ std::optional<ElementContact> canalChainContact(const CanalPlacement& canal,
   for (int l = 0; l < spheres.size(); ++l) {
     const Vec3 centre = d + spheres.x[l] * chain.axis;
     const double along = std::clamp(centre.dot(canal.axis), s0, s1);
-    const double reach = (spheres.radius[l] + canalFamily.maxRadius) *
+    const double reach = (spheres.radius[l] + std::max({canalFamily.maxRadius,
+                                                         canalFamily.discStart,
+                                                         canalFamily.discEnd})) *
                          (1.0 + tolerance::kBoundingInflation);
     if ((centre - along * canal.axis).squaredNorm() > reach * reach) continue;
     const double knots[2] = {spheres.x[l], spheres.x[l]};
     CanalPiece piece;
     piece.alpha = spheres.radius[l];
-    const Family sphere{knots, &piece, 1, spheres.radius[l], true, chain.origin, chain.axis};
+    const Family sphere{knots, &piece, 1, spheres.radius[l], true, chain.origin, chain.axis, 0.0, 0.0};
     const auto c = canalIsA ? familyContact(canalFamily, sphere) : familyContact(sphere, canalFamily);
     if (!c) continue;
     pointSum += c->pointFromB;

@@ -18,11 +18,18 @@
 // (a tangent ogive, a rounded nose, sampled) are taken as samples of that arc, so the canal
 // carries the arc's exact, smooth rho and normal instead of the polyline's facets.
 //
+// Flat ends: a sphere centred on the axis cannot reach the rim of a flat end; the spheres
+// end in the one of radius r_e at s = x0 + r_e, (sqrt(2) - 1) r_e from the rim, and would
+// meet the end face only at its centre, with a normal tilted asin(y / r_e) at y off the axis.
+// So each flat end is kept exactly, as a disc feature (flatStartRadius, flatEndRadius): a
+// contact against an end face or its rim edge is exact (the disc against the other body's
+// sphere family, a 1-D minimisation). What stays a limit: the side within r_e of a flat end
+// is still the end sphere's (the band between the rim and x0 + r_e, up to (sqrt(2) - 1) r_e
+// inside the true side), and two flat ends face to face meet through one disc and the other
+// end's sphere (disc-disc is not modelled). canalDeviation leaves that end zone out, as
+// chainSideDeviation does (revolution_profile.h); a chain has the same gap and no disc.
+//
 // Limits, stated (not removed by any resolution, as for chains):
-// - flat ends: a sphere centred on the axis cannot reach the rim of a flat end; the canal
-//   ends in the sphere of radius r_e at s = x0 + r_e and stays (sqrt(2) - 1) r_e from the rim
-//   (the end face is met only near its centre). canalDeviation leaves the end zone out, as
-//   chainSideDeviation does (revolution_profile.h); the chain has the same gap.
 // - convex corners of the profile (shoulders, a boattail's start) are rounded by the sphere
 //   that touches both sides: the canal is up to rho (1/cos(theta/2) - 1) inside such a corner
 //   (theta the turn of the profile there), and canalDeviation reports it.
@@ -60,6 +67,10 @@ struct CanalSurface {
   bool concaveRadius = true;
   // canalDeviation from the profile it was built from (canalFromProfile), m; 0 otherwise.
   double sideDeviation = 0.0;
+  // Flat ends (the profile's r0 > 0 at s0, r1 > 0 at s1): discs of these radii in the planes
+  // s = s0 and s = s1, outward normals -x and +x, kept as features of their own (0: none).
+  double flatStartRadius = 0.0;
+  double flatEndRadius = 0.0;
 
   double s0() const { return knots.front(); }
   double s1() const { return knots.back(); }
@@ -117,6 +128,12 @@ struct CanalPlacement {
 //   chainFallbackNormal;
 // - exactly parallel axes with a flat valley of minimisers (cylinders side by side): the
 //   middle of the valley, as the paper's averaging of sphere pairs would give.
+// Flat ends: each end disc of either body against the other's sphere family gives one more
+// candidate, min over t of dist(c(t), disc) - rho(t) (convex in t for a concave rho: the
+// distance to a convex set is convex); the deepest candidate is the contact. Its normal is
+// the direction from the disc's nearest point to the sphere's centre (oriented B towards A),
+// the face normal for sphere centres past the face's plane (signed distance, down to one disc
+// radius behind it; deeper, the sphere families answer alone).
 // The minimiser: see canal_surface.cpp (start, projected Newton, why it converges).
 std::optional<ElementContact> canalContact(const CanalPlacement& a, const CanalPlacement& b);
 

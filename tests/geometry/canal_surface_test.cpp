@@ -121,7 +121,14 @@ TEST(CanalRadius, BoundingVolumesHoldEverySphere) {
     EXPECT_LE(rho, cylinder.radius);
   }
   EXPECT_NEAR(cylinder.length, 0.3, 1e-12);  // both ends have rho = 0 at s0 and s1
-  EXPECT_NEAR(sphere.radius, 0.15, 1e-9);
+  EXPECT_NEAR(sphere.radius, std::hypot(0.15, 0.022), 1e-9);  // the base disc's rim
+  // A cone's base disc (r = 0.04) is wider than its largest sphere: the volumes hold it.
+  const CanalSurface cone = canalFromProfile({{{0.0, 0.04}, {0.03, 0.0}}}, 0.05);
+  EXPECT_LT(cone.maxRadius, 0.02);
+  const BoundingCylinder coneCylinder = canalBoundingCylinder(cone);
+  EXPECT_GE(coneCylinder.radius, 0.04);
+  const BoundingSphere coneSphere = canalBoundingSphere(cone);
+  EXPECT_GE(coneSphere.radius, std::hypot(coneSphere.centerBody.x(), 0.04));
 }
 
 TEST(CanalContact, TwoSpheresAreTheSpherePairClosedForm) {
@@ -328,6 +335,47 @@ TEST(CanalContact, DegenerateOverlapsHaveFiniteFallbacks) {
   const auto anti = canalContact({&canal, Vec3(0.25, 0, 0), -Vec3::UnitX()}, b);
   ASSERT_TRUE(anti);
   expectFinite(*anti);
+}
+
+TEST(CanalContact, FlatEndFaceAndRimAreExact) {
+  // A cylinder (r = 0.03, s from 0 to 0.2) and a ball of radius 0.01 (A) near its base at
+  // s = 0, whose outward normal is -x. Off the axis the end sphere alone would tilt the normal
+  // by asin(y / r_e); the disc feature keeps the face.
+  const CanalSurface cylinder = canalFromProfile(cylinderProfile(0.2, 0.03), 0.03);
+  EXPECT_EQ(cylinder.flatStartRadius, 0.03);
+  EXPECT_EQ(cylinder.flatEndRadius, 0.03);
+  const CanalSurface ball = canalSphere(0.0, 0.01);
+  const CanalPlacement b{&cylinder, Vec3(1, 2, 3), Vec3::UnitX()};
+  const auto face = canalContact({&ball, Vec3(1 - 0.008, 2.015, 3), Vec3::UnitY()}, b);
+  ASSERT_TRUE(face);
+  EXPECT_NEAR(face->depth, 0.002, 1e-14);
+  EXPECT_LT((face->normal + Vec3::UnitX()).norm(), 1e-14);
+  EXPECT_LT((face->point - Vec3(1 + 0.001, 2.015, 3)).norm(), 1e-14);  // mid-overlap [10]
+  // The rim edge: nearest the circle of radius 0.03 in the plane s = 0.
+  const auto rim = canalContact({&ball, Vec3(1 - 0.005, 2.035, 3), Vec3::UnitY()}, b);
+  ASSERT_TRUE(rim);
+  EXPECT_NEAR(rim->depth, 0.01 - std::sqrt(2.0) * 0.005, 1e-13);
+  EXPECT_LT((rim->normal - Vec3(-1, 1, 0).normalized()).norm(), 1e-9);
+  // The same with the roles swapped: the normal flips.
+  const auto swapped = canalContact(b, {&ball, Vec3(1 - 0.005, 2.035, 3), Vec3::UnitY()});
+  ASSERT_TRUE(swapped);
+  EXPECT_NEAR(swapped->depth, rim->depth, 1e-15);
+  EXPECT_LT((swapped->normal + rim->normal).norm(), 1e-12);
+  EXPECT_LT((swapped->point - rim->point).norm(), 1e-12);
+}
+
+TEST(CanalContact, PointedNoseIntoAFlatBaseMeetsTheFace) {
+  // A's cone nose (tip at s = 0.15, along +x) 0.3 mm past B's base plane x = 0.2 (B's base
+  // at s = 0, axis +x, origin at x = 0.2), 1 cm off B's axis: depth 0.3 mm, normal -x.
+  const RevolutionProfile nose{{{0.0, 0.03}, {0.1, 0.03}, {0.15, 0.0}}};
+  const CanalSurface a = canalFromProfile(nose, 0.01);
+  const CanalSurface b = canalFromProfile(cylinderProfile(0.2, 0.03), 0.03);
+  const auto c = canalContact({&a, Vec3(0.2 - 0.15 + 0.0003, 0.01, 0), Vec3::UnitX()},
+                              {&b, Vec3(0.2, 0, 0), Vec3::UnitX()});
+  ASSERT_TRUE(c);
+  EXPECT_NEAR(c->depth, 0.0003, 1e-12);
+  EXPECT_LT((c->normal + Vec3::UnitX()).norm(), 1e-12);
+  EXPECT_LT((c->point - Vec3(0.2 + 0.00015, 0.01, 0)).norm(), 1e-9);
 }
 
 TEST(CanalChainContact, ChainSpheresAgainstTheCanalAverageLikeChainContact) {
