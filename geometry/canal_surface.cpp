@@ -597,7 +597,7 @@ DiscGap discAgainstFamily(const Disc& disc, const Family& F, const Vec3& familyO
     return out.gap;
   };
   DiscGap best, trial;
-  constexpr int kGrid = 16;
+  constexpr int kGrid = 8;
   for (int i = 0; i <= kGrid; ++i) {
     at(t0 + (t1 - t0) * i / kGrid, trial);
     if (trial.gap < best.gap) best = trial;
@@ -610,7 +610,8 @@ DiscGap discAgainstFamily(const Disc& disc, const Family& F, const Vec3& familyO
     DiscGap g1, g2;
     at(m1, g1);
     at(m2, g2);
-    for (int i = 0; i < 60 && hi - lo > 1e-15 * (t1 - t0); ++i) {
+    // To 1e-10 of the length: the normal at a rim moves by that over the rim's distance.
+    for (int i = 0; i < 60 && hi - lo > 1e-10 * (t1 - t0); ++i) {
       if (g1.gap <= g2.gap) {
         hi = m2;
         m2 = m1;
@@ -672,11 +673,13 @@ std::optional<ElementContact> familyContact(const Family& A, const Family& B) {
     const Vec3 ownerOrigin = ownerIsA ? P.d : Vec3::Zero();
     const Vec3 otherOrigin = ownerIsA ? Vec3::Zero() : P.d;
     const Disc disc{ownerOrigin + s * owner.axis, outwardSign * owner.axis, radius};
-    // Cull: the other's spheres all lie within maxRadius of its axis segment.
+    // Cull: the other's spheres all lie within maxRadius of its axis segment, so the disc's
+    // gap is at least this bound; it matters only if it could touch and be the deepest.
     const double t0 = other.knots[0], t1 = other.knots[other.count];
     const double along = std::clamp((disc.centre - otherOrigin).dot(other.axis), t0, t1);
-    if ((disc.centre - otherOrigin - along * other.axis).norm() > radius + other.maxRadius)
-      return;
+    const double bound =
+        (disc.centre - otherOrigin - along * other.axis).norm() - radius - other.maxRadius;
+    if (bound > std::min(0.0, discGap)) return;
     const DiscGap g = discAgainstFamily(disc, other, otherOrigin);
     if (!(g.gap < discGap)) return;
     discGap = g.gap;

@@ -264,16 +264,20 @@ struct GeometryInput {
 // "model": "auto" (issue 4 item 3): the cheapest element model that meets the tolerance.
 // Error orders: a chain's surface deviation falls as N^-2 (the bump depth d^2/(8 rho) of
 // model.md section 2, d = L/N), so a tolerance t needs N ~ L/sqrt(8 rho t) spheres; the
-// canal's deviation does not depend on a resolution (only corners and flat-end rims, which
-// no chain does better: the chain is inside the canal), so whenever a chain meets t the
-// canal does too. Costs: CPU time per near-contact pair of two 0.30 m submunitions
-// (bench/canal_bench.cpp, scatter_canal_bench, 2026-12-14, the shared 2-core VM):
-//   chain  N = 4: 25 ns, 12: 63 ns, 32: 307 ns, 64: 1030 ns, 128: 3266 ns (about N^1.7)
-//   canal  421 ns, flat in t;  FCL mesh-mesh 16 x 18 tessellation: 85 us
-// The chain is cheaper up to N = 38 (interpolated between 32 and 64 on that power law):
-// auto takes the chain when at most kAutoChainMaxSpheres spheres meet t, else the canal, and
-// a mesh that is not a body of revolution stays a mesh (no other model fits it).
-constexpr int kAutoChainMaxSpheres = 38;
+// canal's deviation does not depend on a resolution (only corners and the band by a flat
+// end's rim, where no chain does better: the chain is inside the canal), so whenever a chain
+// meets t the canal does too. Costs per near-contact pair of two 0.30 m submunitions (CPU
+// time, medians of 9; bench/canal_bench.cpp, scatter_canal_bench, 2026-12-14, the shared
+// 2-core AMD EPYC VM; docs/performance.md):
+//   chain  N = 12: 61 ns, 32: 263 ns, 64: 999 ns, 128: 3.1 us (about N^1.9 from 32 on)
+//   canal  863 ns, flat in t;   FCL mesh-mesh 16 x 18 tessellation: 88 us
+// and in branch h5-compare's docs/accuracy.md (its own harness, same day): chain N = 48:
+// 0.48 us, N = 64: 1.08 us. On that power law the chain is the cheaper up to N = 59 (between
+// 48 and 64 in both): auto takes the chain when at most kAutoChainMaxSpheres spheres meet t,
+// else the canal; a mesh that is not a body of revolution stays a mesh (nothing else fits).
+// Beyond the deviation the canal gains further: the chain's normal error falls only as N^-1
+// (docs/accuracy.md on h5-compare: 3.6 degrees at the 95th percentile for N = 64).
+constexpr int kAutoChainMaxSpheres = 56;
 
 // Meshes read so far in this scene, by resolved path and scale: a file is imported, checked
 // and given its mass properties once however many bodies or geometries use it.
