@@ -269,8 +269,8 @@ struct GeometryInput {
 // meets t the canal does too. Costs per near-contact pair of two 0.30 m submunitions (CPU
 // time, medians of 9; bench/canal_bench.cpp, scatter_canal_bench, 2026-12-14, the shared
 // 2-core AMD EPYC VM; docs/performance.md):
-//   chain  N = 12: 61 ns, 32: 263 ns, 64: 999 ns, 128: 3.1 us (about N^1.9 from 32 on)
-//   canal  863 ns, flat in t;   FCL mesh-mesh 16 x 18 tessellation: 88 us
+//   chain  N = 4: 25 ns, 12: 65 ns, 32: 285 ns, 64: 1014 ns, 128: 3.2 us (N^1.8 from 32 on)
+//   canal  868 ns, flat in t;   FCL mesh-mesh 16 x 18 tessellation: 83 us, 64 x 50: 167 us
 // and in branch h5-compare's docs/accuracy.md (its own harness, same day): chain N = 48:
 // 0.48 us, N = 64: 1.08 us. On that power law the chain is the cheaper up to N = 59 (between
 // 48 and 64 in both): auto takes the chain when at most kAutoChainMaxSpheres spheres meet t,
