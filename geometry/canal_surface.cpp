@@ -270,13 +270,19 @@ struct Family {
   bool concave;
   Vec3 origin;
   Vec3 axis;
-  double discStart = 0.0, discEnd = 0.0;  // flat-end disc radii (0: none)
+  const CanalStrip* strips = nullptr;  // the flat ends' strips (CanalSurface::strips)
+  int stripCount = 0;
+  double stripBehind = 0.0;  // how far behind a strip a centre still counts (a disc radius)
+  double stripReach = 0.0;   // the strips' largest radius
 };
 
 Family familyOf(const CanalPlacement& p) {
   const CanalSurface& c = *p.canal;
+  double reach = 0.0;
+  for (const CanalStrip& s : c.strips) reach = std::max({reach, s.ra, s.rb});
   return {c.knots.data(), c.pieces.data(), c.pieceCount(), c.maxRadius, c.concaveRadius,
-          p.origin, p.axis, c.flatStartRadius, c.flatEndRadius};
+          p.origin, p.axis, c.strips.data(), static_cast<int>(c.strips.size()),
+          std::max(c.flatStartRadius, c.flatEndRadius), reach};
 }
 
 struct Eval {
@@ -544,59 +550,58 @@ void centreOfValley(const Problem& P, Minimum& m) {
   m.e = P.at(m.s, m.ka, m.t, m.kb);
 }
 
-// A flat-end disc of one family (centre, outward unit normal, radius; relative to the
-// other family's origin frame as Problem::d is) against the other family's spheres.
-struct Disc {
-  Vec3 centre;
-  Vec3 outward;
-  double radius;
-};
-
-// The disc's point nearest to x, and the signed distance of x from the disc's plane.
-Vec3 nearestOnDisc(const Disc& disc, const Vec3& x, double& height) {
-  const Vec3 r = x - disc.centre;
-  height = r.dot(disc.outward);
-  const Vec3 inPlane = r - height * disc.outward;
-  const double q = inPlane.norm();
-  return q <= disc.radius ? Vec3(disc.centre + inPlane) : Vec3(disc.centre + (disc.radius / q) * inPlane);
-}
-
-struct DiscGap {
+// A strip of one family's true surface near a flat end (CanalStrip), against the other
+// family's spheres. In the owner's meridian half-plane a sphere centre c is the point
+// (x, r) = ((c - o).a, |(c - o) - x a|); its nearest point on the revolved segment lies in the
+// same half-plane, so the 3-D distance is the 2-D distance from (x, r) to the segment.
+struct StripGap {
   double gap = std::numeric_limits<double>::infinity();
   double t = 0.0;
-  Vec3 nearest = Vec3::Zero(), direction = Vec3::UnitZ();  // disc point; unit, disc to sphere
-  double rho = 0.0;
+  Vec3 nearest = Vec3::Zero(), direction = Vec3::UnitZ();  // strip point; unit, strip to sphere
 };
 
-// min over t in the family's box of dist(c(t), disc) - rho(t): a coarse grid, then golden
-// section about its best node (convex for a concave rho, so the bracket holds the minimum).
-// Centres past the disc's plane and inside its radius count their signed distance, down to
-// one disc radius behind the face.
-DiscGap discAgainstFamily(const Disc& disc, const Family& F, const Vec3& familyOrigin) {
+// min over t in the family's box of dist(c(t), strip) - rho(t): a coarse grid, then golden
+// section about its best node (convex for a concave rho on a flat face: the distance to a
+// convex set is convex). A centre behind a face, over its span, counts its signed distance
+// -h, down to h = `behind`: a nose tip past a face stays continuous, and deeper the face has
+// nothing to say (it is a face of a solid, not a slab); the spheres answer there, and behind
+// a side band always.
+StripGap stripAgainstFamily(const CanalStrip& strip, double behind, const Vec3& ownerOrigin,
+                            const Vec3& ownerAxis, const Family& F, const Vec3& familyOrigin) {
   const double t0 = F.knots[0], t1 = F.knots[F.count];
-  auto at = [&](double t, DiscGap& out) {
-    const Vec3 c = familyOrigin + t * F.axis;
-    double height = 0.0;
-    const Vec3 p = nearestOnDisc(disc, c, height);
-    const Vec3 r = c - p;
-    const double distance = r.norm();
-    const bool inFace = (p - disc.centre).norm() < disc.radius * (1.0 - 1e-12);
+  const double dx = strip.xb - strip.xa, dr = strip.rb - strip.ra;
+  const double len2 = dx * dx + dr * dr;
+  // Any direction across the owner's axis, for centres on it.
+  const Vec3 across = std::abs(ownerAxis.x()) < 0.9 ? ownerAxis.cross(Vec3::UnitX()).normalized()
+                                                    : ownerAxis.cross(Vec3::UnitY()).normalized();
+  auto at = [&](double t, StripGap& out) {
+    const Vec3 v = familyOrigin + t * F.axis - ownerOrigin;
+    const double x = v.dot(ownerAxis);
+    const Vec3 radial = v - x * ownerAxis;
+    const double r = radial.norm();
+    const Vec3 er = r > 0.0 ? Vec3(radial / r) : across;
+    const double u = std::clamp(((x - strip.xa) * dx + (r - strip.ra) * dr) / len2, 0.0, 1.0);
+    const double qx = strip.xa + u * dx, qr = strip.ra + u * dr;
+    const double ex = x - qx, er2 = r - qr;
+    const double height = ex * strip.nx + er2 * strip.nr;
     const double rho = evaluate(F.pieces[pieceIndex(F.knots, F.count, t)], t).rho;
-    // A centre past the face's plane, inside its radius, is inside the body behind the face:
-    // its signed distance -|height| keeps the depth continuous through the face (a nose tip
-    // past it, whose spheres shrink to nothing), down to one disc radius behind; deeper the
-    // disc has nothing to say (it is a face of a solid, not a slab) and the spheres answer.
-    if (inFace && height < 0.0)
-      out.gap = height >= -disc.radius ? height - rho : std::numeric_limits<double>::infinity();
-    else
-      out.gap = distance - rho;
     out.t = t;
-    out.nearest = p;
-    out.rho = rho;
-    out.direction = inFace || !(distance > 0.0) ? disc.outward : Vec3(r / distance);
-    return out.gap;
+    out.nearest = ownerOrigin + qx * ownerAxis + qr * er;
+    const bool over = u > 0.0 && u < 1.0;
+    if (over && height < 0.0) {
+      // Behind a side band lies the body's whole inside (its axis is nearer to the other
+      // side than to this band): only a face's signed region is its own.
+      const bool face = strip.nr == 0.0;
+      out.gap = face && height >= -behind ? height - rho : std::numeric_limits<double>::infinity();
+      out.direction = strip.nx * ownerAxis + strip.nr * er;
+      return;
+    }
+    const double distance = std::hypot(ex, er2);
+    out.gap = distance - rho;
+    out.direction = distance > 0.0 ? Vec3((ex * ownerAxis + er2 * er) / distance)
+                                   : Vec3(strip.nx * ownerAxis + strip.nr * er);
   };
-  DiscGap best, trial;
+  StripGap best, trial;
   constexpr int kGrid = 8;
   for (int i = 0; i <= kGrid; ++i) {
     at(t0 + (t1 - t0) * i / kGrid, trial);
@@ -607,7 +612,7 @@ DiscGap discAgainstFamily(const Disc& disc, const Family& F, const Vec3& familyO
     double lo = std::max(t0, best.t - h), hi = std::min(t1, best.t + h);
     const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
     double m1 = hi - phi * (hi - lo), m2 = lo + phi * (hi - lo);
-    DiscGap g1, g2;
+    StripGap g1, g2;
     at(m1, g1);
     at(m2, g2);
     // To 1e-10 of the length: the normal at a rim moves by that over the rim's distance.
@@ -630,6 +635,21 @@ DiscGap discAgainstFamily(const Disc& disc, const Family& F, const Vec3& familyO
     if (g2.gap < best.gap) best = g2;
   }
   return best;
+}
+
+// Distance between the segments p + s u, s in [s0, s1] and q + t v, t in [t0, t1] (u, v
+// unit): alternate clamped projections from the unclamped solution, exact for segments
+// (the clamped solve of Ericson, Real-Time Collision Detection 5.1.9).
+double segmentDistance(const Vec3& p, const Vec3& u, double s0, double s1, const Vec3& q,
+                       const Vec3& v, double t0, double t1) {
+  const Vec3 w = p - q;
+  const double c = u.dot(v), du = w.dot(u), dv = w.dot(v);
+  const double denom = 1.0 - c * c;
+  double s = denom > 1e-12 ? std::clamp((c * dv - du) / denom, s0, s1) : s0;
+  double t = std::clamp(dv + c * s, t0, t1);
+  s = std::clamp(c * t - du, s0, s1);
+  t = std::clamp(dv + c * s, t0, t1);
+  return (w + s * u - t * v).norm();
 }
 
 // The contact of two families (B's origin the frame of pointFromB), or none.
@@ -664,39 +684,40 @@ std::optional<ElementContact> familyContact(const Family& A, const Family& B) {
   const double sin2 = A.axis.cross(B.axis).squaredNorm();
   if (sin2 <= tolerance::kParallelAxesSin2) centreOfValley(P, best);
 
-  // Flat-end discs of each body against the other's spheres, all relative to B's origin.
+  // Flat-end strips (faces and the side bands by them) of each body against the other's
+  // spheres, all relative to B's origin.
   std::optional<ElementContact> discContact;
   double discGap = best.e.f;
-  auto tryDisc = [&](const Family& owner, const Family& other, double s, double radius,
-                     double outwardSign, bool ownerIsA) {
-    if (!(radius > 0.0)) return;
+  auto tryStrips = [&](const Family& owner, const Family& other, bool ownerIsA) {
     const Vec3 ownerOrigin = ownerIsA ? P.d : Vec3::Zero();
     const Vec3 otherOrigin = ownerIsA ? Vec3::Zero() : P.d;
-    const Disc disc{ownerOrigin + s * owner.axis, outwardSign * owner.axis, radius};
-    // Cull: the other's spheres all lie within maxRadius of its axis segment, so the disc's
-    // gap is at least this bound; it matters only if it could touch and be the deepest.
     const double t0 = other.knots[0], t1 = other.knots[other.count];
-    const double along = std::clamp((disc.centre - otherOrigin).dot(other.axis), t0, t1);
-    const double bound =
-        (disc.centre - otherOrigin - along * other.axis).norm() - radius - other.maxRadius;
-    if (bound > std::min(0.0, discGap)) return;
-    const DiscGap g = discAgainstFamily(disc, other, otherOrigin);
-    if (!(g.gap < discGap)) return;
-    discGap = g.gap;
-    ElementContact c;
-    c.depth = -g.gap;
-    c.touchingPairs = 1;
-    // direction: from the disc to the sphere's centre, the disc owner's outward normal there.
-    c.normal = ownerIsA ? Vec3(-g.direction) : g.direction;
-    const Vec3 onDisc = g.nearest;  // relative to B's origin
-    c.pointFromB = ownerIsA ? Vec3(onDisc + 0.5 * c.depth * c.normal)
-                            : Vec3(onDisc - 0.5 * c.depth * c.normal);
-    discContact = c;
+    for (int k = 0; k < owner.stripCount; ++k) {
+      const CanalStrip& strip = owner.strips[k];
+      // Cull: the strip lies within max(ra, rb) of the owner's axis over [xa, xb], the other's
+      // spheres within maxRadius of its axis segment: the strip's gap is at least `bound`,
+      // and it matters only if it could touch and be the deepest.
+      const double bound =
+          segmentDistance(ownerOrigin, owner.axis, std::min(strip.xa, strip.xb),
+                          std::max(strip.xa, strip.xb), otherOrigin, other.axis, t0, t1) -
+          std::max(strip.ra, strip.rb) - other.maxRadius - 1e-9 * P.scale;
+      if (bound > std::min(0.0, discGap)) continue;
+      const StripGap g = stripAgainstFamily(strip, owner.stripBehind, ownerOrigin, owner.axis,
+                                            other, otherOrigin);
+      if (!(g.gap < discGap)) continue;
+      discGap = g.gap;
+      ElementContact c;
+      c.depth = -g.gap;
+      c.touchingPairs = 1;
+      // direction: from the strip to the sphere's centre, the strip owner's outward normal.
+      c.normal = ownerIsA ? Vec3(-g.direction) : g.direction;
+      c.pointFromB = ownerIsA ? Vec3(g.nearest + 0.5 * c.depth * c.normal)
+                              : Vec3(g.nearest - 0.5 * c.depth * c.normal);
+      discContact = c;
+    }
   };
-  tryDisc(A, B, A.knots[0], A.discStart, -1.0, true);
-  tryDisc(A, B, A.knots[A.count], A.discEnd, 1.0, true);
-  tryDisc(B, A, B.knots[0], B.discStart, -1.0, false);
-  tryDisc(B, A, B.knots[B.count], B.discEnd, 1.0, false);
+  tryStrips(A, B, true);
+  tryStrips(B, A, false);
   if (discContact) {
     if (discGap > 0.0) return std::nullopt;
     discContact->point = B.origin + discContact->pointFromB;
@@ -818,6 +839,35 @@ CanalSurface canalFromProfile(const RevolutionProfile& profile, double tolerance
   canal.maxRadius = maxRho * (1.0 + tolerance::kBoundingInflation);
   canal.flatStartRadius = curve.r0;
   canal.flatEndRadius = curve.r1;
+  // The strips of a flat end: its face (axis to rim) and the side band from the rim along
+  // the next segment for two end radii (the spheres first touch the side about r_e from the
+  // face, later on a widening boattail). An arc or a step next to the face gets no band.
+  auto band = [&](const Point2& rim, const Point2& next, double outwardX) {
+    CanalStrip face{rim.x, 0.0, rim.x, rim.r, outwardX, 0.0};
+    canal.strips.push_back(face);
+    const double dx = next.x - rim.x, dr = next.r - rim.r;
+    if (dx * outwardX >= 0.0) return;  // a step, or not towards the body
+    const double reach = 2.0 * rim.r;
+    const double u = std::min(1.0, reach / std::abs(dx));
+    CanalStrip side{rim.x, rim.r, rim.x + u * dx, rim.r + u * dr, 0.0, 0.0};
+    const double len = std::hypot(dx, dr);
+    side.nx = -dr / len;
+    side.nr = dx / len;
+    if (side.nr < 0.0) {
+      side.nx = -side.nx;
+      side.nr = -side.nr;
+    }
+    canal.strips.push_back(side);
+  };
+  if (curve.r0 > 0.0 && curve.elements.size() > 1 && !curve.elements[1].arc)
+    band(curve.vertices[curve.elements[1].v0], curve.vertices[curve.elements[1].v1], -1.0);
+  else if (curve.r0 > 0.0)
+    canal.strips.push_back({curve.x0, 0.0, curve.x0, curve.r0, -1.0, 0.0});
+  const std::size_t ne = curve.elements.size();
+  if (curve.r1 > 0.0 && ne > 1 && !curve.elements[ne - 2].arc)
+    band(curve.vertices[curve.elements[ne - 2].v1], curve.vertices[curve.elements[ne - 2].v0], 1.0);
+  else if (curve.r1 > 0.0)
+    canal.strips.push_back({curve.x1, 0.0, curve.x1, curve.r1, 1.0, 0.0});
 
   const double deviation = canalDeviation(profile, canal);
   canal.sideDeviation = deviation;
@@ -981,15 +1031,14 @@ std::optional<ElementContact> canalChainContact(const CanalPlacement& canal,
   for (int l = 0; l < spheres.size(); ++l) {
     const Vec3 centre = d + spheres.x[l] * chain.axis;
     const double along = std::clamp(centre.dot(canal.axis), s0, s1);
-    const double reach = (spheres.radius[l] + std::max({canalFamily.maxRadius,
-                                                         canalFamily.discStart,
-                                                         canalFamily.discEnd})) *
+    const double reach = (spheres.radius[l] + std::max(canalFamily.maxRadius,
+                                                        canalFamily.stripReach)) *
                          (1.0 + tolerance::kBoundingInflation);
     if ((centre - along * canal.axis).squaredNorm() > reach * reach) continue;
     const double knots[2] = {spheres.x[l], spheres.x[l]};
     CanalPiece piece;
     piece.alpha = spheres.radius[l];
-    const Family sphere{knots, &piece, 1, spheres.radius[l], true, chain.origin, chain.axis, 0.0, 0.0};
+    const Family sphere{knots, &piece, 1, spheres.radius[l], true, chain.origin, chain.axis};
     const auto c = canalIsA ? familyContact(canalFamily, sphere) : familyContact(sphere, canalFamily);
     if (!c) continue;
     pointSum += c->pointFromB;

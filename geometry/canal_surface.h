@@ -21,13 +21,13 @@
 // Flat ends: a sphere centred on the axis cannot reach the rim of a flat end; the spheres
 // end in the one of radius r_e at s = x0 + r_e, (sqrt(2) - 1) r_e from the rim, and would
 // meet the end face only at its centre, with a normal tilted asin(y / r_e) at y off the axis.
-// So each flat end is kept exactly, as a disc feature (flatStartRadius, flatEndRadius): a
-// contact against an end face or its rim edge is exact (the disc against the other body's
-// sphere family, a 1-D minimisation). What stays a limit: the side within r_e of a flat end
-// is still the end sphere's (the band between the rim and x0 + r_e, up to (sqrt(2) - 1) r_e
-// inside the true side), and two flat ends face to face meet through one disc and the other
-// end's sphere (disc-disc is not modelled). canalDeviation leaves that end zone out, as
-// chainSideDeviation does (revolution_profile.h); a chain has the same gap and no disc.
+// So each flat end keeps its true surface as strips (CanalStrip): the face (a disc) and the
+// side band from the rim along the adjacent profile segment for two end radii. A contact
+// against an end face, its rim edge or the side by it is exact (a strip against the other
+// body's sphere family, a 1-D minimisation). Still a limit: two strips face to face (base to
+// base) meet through one strip and the other end's spheres (strip-strip is not modelled), and
+// an arc or a step next to a flat end gets no band. canalDeviation leaves the end zone out,
+// as chainSideDeviation does (revolution_profile.h); a chain has the same gap and no strips.
 //
 // Limits, stated (not removed by any resolution, as for chains):
 // - convex corners of the profile (shoulders, a boattail's start) are rounded by the sphere
@@ -44,6 +44,14 @@
 #include "geometry/types.h"
 
 namespace scatter {
+
+// A segment of the true profile in the (x, r) meridian half-plane, (xa, ra) to (xb, rb), with
+// its outward unit normal (nx, nr), kept exactly as a surface of revolution: the faces of
+// flat ends and the side bands next to them, where no on-axis sphere reaches.
+struct CanalStrip {
+  double xa = 0.0, ra = 0.0, xb = 0.0, rb = 0.0;
+  double nx = 0.0, nr = 0.0;
+};
 
 // rho(s) = alpha + beta s + gamma sqrt((s - a)^2 + b2) on one piece (b2 > 0 where gamma != 0,
 // so the square root never vanishes: a vertex on the axis gives a linear piece instead).
@@ -71,6 +79,9 @@ struct CanalSurface {
   // s = s0 and s = s1, outward normals -x and +x, kept as features of their own (0: none).
   double flatStartRadius = 0.0;
   double flatEndRadius = 0.0;
+  // Per flat end: its face (the disc) and the side band from its rim along the adjacent
+  // profile segment for two end radii (none where that segment is an arc or a step).
+  std::vector<CanalStrip> strips;
 
   double s0() const { return knots.front(); }
   double s1() const { return knots.back(); }
@@ -128,12 +139,12 @@ struct CanalPlacement {
 //   chainFallbackNormal;
 // - exactly parallel axes with a flat valley of minimisers (cylinders side by side): the
 //   middle of the valley, as the paper's averaging of sphere pairs would give.
-// Flat ends: each end disc of either body against the other's sphere family gives one more
-// candidate, min over t of dist(c(t), disc) - rho(t) (convex in t for a concave rho: the
-// distance to a convex set is convex); the deepest candidate is the contact. Its normal is
-// the direction from the disc's nearest point to the sphere's centre (oriented B towards A),
-// the face normal for sphere centres past the face's plane (signed distance, down to one disc
-// radius behind it; deeper, the sphere families answer alone).
+// Flat ends: each strip of either body against the other's sphere family gives one more
+// candidate, min over t of dist(c(t), strip) - rho(t) (convex in t for a concave rho and a
+// flat face: the distance to a convex set is convex); the deepest candidate is the contact.
+// Its normal is the direction from the strip's nearest point to the sphere's centre
+// (oriented B towards A), the strip's outward normal for centres inside it (signed distance,
+// down to one end radius behind it; deeper, the sphere families answer alone).
 // The minimiser: see canal_surface.cpp (start, projected Newton, why it converges).
 std::optional<ElementContact> canalContact(const CanalPlacement& a, const CanalPlacement& b);
 

@@ -364,6 +364,20 @@ TEST(CanalContact, FlatEndFaceAndRimAreExact) {
   EXPECT_LT((swapped->point - rim->point).norm(), 1e-12);
 }
 
+TEST(CanalContact, TheSideByAFlatEndIsExact) {
+  // 1 cm from the base the side is out of the spheres' reach (the end sphere, radius 0.03 at
+  // s = 0.03, is 2.9 mm inside it there); the band strip keeps the true side.
+  const CanalSurface cylinder = canalFromProfile(cylinderProfile(0.2, 0.03), 0.03);
+  ASSERT_EQ(cylinder.strips.size(), 4u);  // face and band at each end
+  const CanalSurface ball = canalSphere(0.0, 0.01);
+  const auto c = canalContact({&ball, Vec3(0.01, 0.0, 0.038), Vec3::UnitX()},
+                              {&cylinder, Vec3::Zero(), Vec3::UnitX()});
+  ASSERT_TRUE(c);
+  EXPECT_NEAR(c->depth, 0.002, 1e-14);
+  EXPECT_LT((c->normal - Vec3::UnitZ()).norm(), 1e-14);
+  EXPECT_LT((c->point - Vec3(0.01, 0.0, 0.029)).norm(), 1e-14);  // mid-overlap [10]
+}
+
 TEST(CanalContact, PointedNoseIntoAFlatBaseMeetsTheFace) {
   // A's cone nose (tip at s = 0.15, along +x) 0.3 mm past B's base plane x = 0.2 (B's base
   // at s = 0, axis +x, origin at x = 0.2), 1 cm off B's axis: depth 0.3 mm, normal -x.
