@@ -269,15 +269,16 @@ struct GeometryInput {
 // meets t the canal does too. Costs per near-contact pair of two 0.30 m submunitions (CPU
 // time, medians of 9; bench/canal_bench.cpp, scatter_canal_bench, 2026-12-14, the shared
 // 2-core AMD EPYC VM; docs/performance.md):
-//   chain  N = 4: 25 ns, 12: 65 ns, 32: 285 ns, 64: 1014 ns, 128: 3.2 us (N^1.8 from 32 on)
-//   canal  868 ns, flat in t;   FCL mesh-mesh 16 x 18 tessellation: 83 us, 64 x 50: 167 us
-// and in branch h5-compare's docs/accuracy.md (its own harness, same day): chain N = 48:
-// 0.48 us, N = 64: 1.08 us. On that power law the chain is the cheaper up to N = 59 (between
-// 48 and 64 in both): auto takes the chain when at most kAutoChainMaxSpheres spheres meet t,
-// else the canal; a mesh that is not a body of revolution stays a mesh (nothing else fits).
-// Beyond the deviation the canal gains further: the chain's normal error falls only as N^-1
-// (docs/accuracy.md on h5-compare: 3.6 degrees at the 95th percentile for N = 64).
-constexpr int kAutoChainMaxSpheres = 56;
+//   chain  N = 4: 24 ns, 12: 60 ns, 32: 236 ns, 64: 938 ns, 128: 3.06 us (N^1.7 from 64 on)
+//   canal  2.19 us, flat in t (flat-end strips included);  FCL mesh-mesh 16 x 18: 79 us
+// and in branch h5-compare's docs/accuracy.md (its own harness, same day): chain N = 96:
+// 1.49 us, N = 128: 3.66 us. On that power law the chain is the cheaper up to N = 105 here
+// (between 96 and 128 there): auto takes the chain when at most kAutoChainMaxSpheres spheres
+// meet t, else the canal; a mesh that is not a body of revolution stays a mesh (nothing else
+// fits it). Beyond the deviation the canal gains further: the chain's normal error falls
+// only as N^-1 (docs/accuracy.md on h5-compare: 3.7 degrees at the 95th percentile for
+// N = 96, the canal's 2e-13 degrees).
+constexpr int kAutoChainMaxSpheres = 96;
 
 // Meshes read so far in this scene, by resolved path and scale: a file is imported, checked
 // and given its mass properties once however many bodies or geometries use it.

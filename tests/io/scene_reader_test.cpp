@@ -331,8 +331,8 @@ TEST_F(SceneReader, AutoTakesTheChainWhileFewSpheresMeetTheToleranceElseTheCanal
   const SceneBody loose = read(scene).bodies[2];
   EXPECT_EQ(loose.model, "chain");
   EXPECT_EQ(loose.shape->model, ElementModel::kSphereChain);
-  EXPECT_LE(loose.sphereCount, 56);
-  // 1e-5 needs d = 0.9 mm, about 110 spheres: beyond the 56 where the chain's cost passes
+  EXPECT_LE(loose.sphereCount, 96);
+  // 1e-5 needs d = 0.9 mm, about 110 spheres: beyond the 96 where the chain's cost passes
   // the canal's (io/scene.cpp), so the canal.
   g["tolerance"] = 1e-5;
   const SceneBody tight = read(scene).bodies[2];
@@ -344,7 +344,7 @@ TEST_F(SceneReader, AutoTakesTheChainWhileFewSpheresMeetTheToleranceElseTheCanal
                                for (const auto& q : capsuleProfile()) p.points.push_back({q[0], q[1]});
                                return p;
                              }()},
-                             56)
+                             96)
                 .sideDeviation,
             1e-5);
 }
