@@ -1,5 +1,6 @@
 add_library(scatter_geometry
   bounding_volumes.cpp
+  canal_contact.cpp
   canal_surface.cpp
   chain_contact.cpp
   enclosing_sphere.cpp

@@ -145,7 +145,7 @@ struct CanalPlacement {
 // Its normal is the direction from the strip's nearest point to the sphere's centre
 // (oriented B towards A), the strip's outward normal for centres inside it (signed distance,
 // down to one end radius behind it; deeper, the sphere families answer alone).
-// The minimiser: see canal_surface.cpp (start, projected Newton, why it converges).
+// The minimiser: see canal_contact.cpp (start, projected Newton, why it converges).
 std::optional<ElementContact> canalContact(const CanalPlacement& a, const CanalPlacement& b);
 
 // A canal against a sphere chain (either may be A): the chain's spheres, each a one-sphere
