@@ -43,3 +43,14 @@ target_include_directories(scatter_broadphase_bench PRIVATE ${PROJECT_SOURCE_DIR
 target_link_libraries(scatter_broadphase_bench PRIVATE scatter::scatter fcl
   benchmark::benchmark_main)
 target_compile_options(scatter_broadphase_bench PRIVATE ${SCATTER_WARNINGS})
+
+# The geometry-comparison report of issue 4 (not a Google Benchmark suite: a report generator
+# that times its models in interleaved rounds). Writes the generated part of docs/accuracy.md
+# and docs/accuracy-pareto.svg. Rerun: scripts/accuracy
+add_executable(scatter_accuracy
+  accuracy_models.cpp
+  accuracy_report.cpp
+)
+target_include_directories(scatter_accuracy PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(scatter_accuracy PRIVATE scatter::scatter fcl benchmark::benchmark)
+target_compile_options(scatter_accuracy PRIVATE ${SCATTER_WARNINGS})
