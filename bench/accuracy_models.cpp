@@ -7,6 +7,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "geometry/canal_surface.h"
 #include "geometry/fcl_geometry.h"
 #include "geometry/revolution_profile.h"
 
@@ -167,6 +168,28 @@ std::vector<Model> submunitionModels(const RevolutionBody& body, const ModelOpti
       tfA.linear() = c.a.rotation, tfA.translation() = c.a.origin;
       tfB.linear() = c.b.rotation, tfB.translation() = c.b.origin;
       return primitiveContact(*bvh, tfA, *bvh, tfB);
+    };
+    models.push_back(std::move(m));
+  }
+  if (options.canal) {
+    // The canal of the exact profile (its ogive detected as an arc): no resolution knob on
+    // this body, as rho(s) is exact piece by piece. Its tolerance is a verified bound; built
+    // with a loose one, the deviation it reports is what the canal can meet (the boattail's
+    // shoulder rounded by the sphere touching both sides; the base rim left out).
+    // The ogive goes in as 27 chords of 10 um sagitta, from which canalFromProfile detects
+    // the arc: given the 1 nm chords the chains use (2790 points) it keeps every chord as a
+    // piece, and its contact search then misses most nose contacts (measured; see
+    // docs/accuracy.md).
+    const RevolutionProfile canalProfile = profileOf(body, 1e-5);
+    auto canal = std::make_shared<const CanalSurface>(canalFromProfile(canalProfile, 1.0));
+    Model m;
+    m.name = "canal";
+    m.kind = ModelKind::kCanal;
+    m.deviation = canalDeviation(profile, *canal);  // against the fine profile
+    m.parameter = m.deviation;
+    m.elements = canal->pieceCount();
+    m.contact = [canal](const ContactCase& c) {
+      return canalContact({canal.get(), c.a.origin, c.a.axis()}, {canal.get(), c.b.origin, c.b.axis()});
     };
     models.push_back(std::move(m));
   }

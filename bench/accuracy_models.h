@@ -37,9 +37,8 @@ struct ModelOptions {
   std::vector<double> chainTolerances = {1e-3, 3e-4, 1e-4, 3e-5, 1e-5};
   std::vector<int> meshTessellations = {8, 12, 16, 24, 32, 48, 64, 96, 128};
   std::vector<int> meshFirstContact = {16, 32, 64};
-  std::vector<double> canalTolerances = {1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6};
   bool primitives = true;
-  bool canals = true;
+  bool canal = true;
 };
 
 // Every model of the submunition the options name. Chains and canals are fitted to

@@ -134,13 +134,15 @@ struct Result {
 
 constexpr double kGoalNormalDeg = 0.1, kGoalImpulse = 1e-3, kGoalTimeUs = 5.0;
 
-// Median normal error of the FCL meshes at cost `timeUs`, interpolated in log-log between the
-// meshes that bracket it; the cheapest (dearest) mesh's figure beyond their range.
+// The p95 normal error of the FCL meshes at cost `timeUs`, interpolated in log-log between
+// the meshes that bracket it, or the cheapest (dearest) mesh's figure beyond their range. Only
+// meshes that find at least 95% of the contacts count: a coarse mesh that touches in a few
+// lucky poses (a ring vertex on the contact line) reports a small error over those alone.
 double meshNormalAtCost(const std::vector<Result>& results, double timeUs) {
   std::vector<std::pair<double, double>> meshes;
   for (const Result& r : results)
-    if (r.model->kind == ModelKind::kMesh && std::isfinite(r.all.normalMedian))
-      meshes.push_back({r.timeUs, r.all.normalMedian});
+    if (r.model->kind == ModelKind::kMesh && r.all.found >= 0.95 && std::isfinite(r.all.normalP95))
+      meshes.push_back({r.timeUs, r.all.normalP95});
   std::sort(meshes.begin(), meshes.end());
   if (meshes.empty()) return std::nan("");
   if (timeUs <= meshes.front().first) return meshes.front().second;
@@ -199,7 +201,7 @@ std::string report(const std::vector<Result>& results, const Options& o, int cas
   std::map<ModelKind, Series> series;
   for (const Result& r : results) {
     const ModelKind k = r.model->kind;
-    if (k == ModelKind::kPrimitive || k == ModelKind::kChainTolerance) continue;
+    if (k == ModelKind::kPrimitive || k == ModelKind::kChainTolerance || k == ModelKind::kCanal) continue;
     if ((k == ModelKind::kChain && r.model->parameter < 16) || (k == ModelKind::kMesh && r.model->parameter < 16))
       continue;
     Series& s = series[k];
@@ -212,7 +214,9 @@ std::string report(const std::vector<Result>& results, const Options& o, int cas
   }
   md << "\n### Convergence orders\n\n"
      << "Least-squares slope of log(median error) on log(parameter): error ~ N^-p for chains (N "
-        ">= 16 spheres), ~ n^-p for n x n meshes (n >= 16), ~ tolerance^p for canals.\n\n"
+        ">= 16 spheres), ~ n^-p for n x n meshes (n >= 16). The canal has no resolution on this body "
+        "(rho(s) is exact on its segments and on the ogive's arc), so no order: its error is what "
+        "its fixed deviation leaves.\n\n"
      << "| model | range | deviation | depth | normal | point | impulse | predicted |\n"
      << "|---|---|---:|---:|---:|---:|---:|---|\n";
   for (const auto& [kind, s] : series) {
@@ -224,7 +228,7 @@ std::string report(const std::vector<Result>& results, const Options& o, int cas
     else if (kind == ModelKind::kMesh)
       predicted = "deviation and depth 2 (chord sagitta r (1 - cos(pi/n))); normal 1 (facet turn pi/n)";
     else
-      predicted = "deviation 1 by construction; normal 1/2 (a surface off by e tilts by ~sqrt(e/R))";
+      predicted = "-";
     md << "| " << kindName(kind) << " | " << (tol ? fmt("%.0e", *lo) : fmt("%.0f", *lo)) << " .. "
        << (tol ? fmt("%.0e", *hi) : fmt("%.0f", *hi)) << " | "
        << fmt("%.2f", convergenceOrder(s.p, s.deviation, tol)) << " | "
@@ -256,15 +260,16 @@ std::string report(const std::vector<Result>& results, const Options& o, int cas
      << 100 * kGoalImpulse << "% in under " << kGoalTimeUs
      << " us per pair, with normals at least 10x better than FCL's meshes at equal cost. "
         "Held here to the 95th percentile over all families, with every contact found. The mesh "
-        "figure at equal cost is the FCL meshes' median normal error interpolated (log-log) at "
-        "the model's time, or the cheapest mesh's where the model is cheaper than all of them.\n\n"
-     << "| model | normal p95 | impulse p95 | us/query | found | median normal / mesh's at equal cost | meets |\n"
+        "figure at equal cost is the FCL meshes' p95 normal error interpolated (log-log) at the "
+        "model's time, over the meshes that find at least 95% of the contacts, or the cheapest of "
+        "those where the model is cheaper than all of them (which favours the meshes).\n\n"
+     << "| model | normal p95 | impulse p95 | us/query | found | mesh's p95 normal at equal cost / model's | meets |\n"
      << "|---|---:|---:|---:|---:|---:|---|\n";
   std::vector<std::string> meeting;
   for (const Result& r : results) {
     const ErrorSummary& s = r.all;
     const double meshNormal = meshNormalAtCost(results, r.timeUs);
-    const double gain = meshNormal / s.normalMedian;
+    const double gain = meshNormal / s.normalP95;
     const bool accurate = s.found == 1.0 && s.normalP95 <= kGoalNormalDeg && s.impulseP95 <= kGoalImpulse;
     const bool fast = r.timeUs < kGoalTimeUs;
     const bool better = r.model->kind != ModelKind::kMesh && gain >= 10.0;
@@ -372,7 +377,6 @@ int run(const Options& o) {
     mo.chainTolerances = {1e-4};
     mo.meshTessellations = {8, 16, 32};
     mo.meshFirstContact = {16};
-    mo.canalTolerances = {1e-4, 1e-5};
   }
   std::cerr << "scatter_accuracy: building models\n";
   const std::vector<Model> models = submunitionModels(body, mo);

@@ -13,6 +13,7 @@
 #include "bench/accuracy_mesh.h"
 #include "bench/accuracy_reference.h"
 #include "bench/accuracy_stats.h"
+#include "geometry/canal_surface.h"
 #include "geometry/chain_contact.h"
 #include "geometry/fcl_geometry.h"
 #include "geometry/revolution_profile.h"
@@ -192,6 +193,39 @@ TEST(ModelAgreement, ChainErrorFallsWithSphereCountAtTheBumpOrder) {
   EXPECT_GT(normalOrder, 0.7);
   EXPECT_LT(normalOrder, 1.6);
   EXPECT_GT(convergenceOrder(ns, impulseErrors), 0.5);
+}
+
+// The canal surface is exact on the cylinder and on the ogive (rho(s) exact piece by piece, the
+// ogive's arc detected from its chords), so where both contact points lie there it reproduces
+// the reference contact and collision to round-off; its fixed limits (the boattail shoulder
+// rounded, the flat base's rim out of reach) are outside these families.
+TEST(ModelAgreement, CanalMatchesReferenceOnCylinderAndOgive) {
+  const RevolutionBody body = submunitionBody();
+  const BodyMass mass = bodyMass(body);
+  const CanalSurface canal = canalFromProfile(profileOf(body, 1e-5), 1e-3);
+  EXPECT_LE(canal.pieceCount(), 8);  // the ogive is one arc piece, not 27 chords
+  for (Family f : {Family::kSideGlancing, Family::kNoseIntoSide, Family::kNearParallel}) {
+    for (const ContactCase& c : familyCases(body, mass.centroidX, f, 16)) {
+      SCOPED_TRACE(c.family);
+      const auto contact = canalContact({&canal, c.a.origin, c.a.axis()}, {&canal, c.b.origin, c.b.axis()});
+      ASSERT_TRUE(contact.has_value());
+      const CaseErrors e = caseErrors(c, mass, referenceCollision(c, mass), contact);
+      EXPECT_LT(e.normalDeg, 1e-6);
+      EXPECT_LT(e.depth, 1e-12);
+      if (c.a.axis().cross(c.b.axis()).norm() < 1e-12) {
+        // Exactly parallel: a line contact. The canal takes the middle of its valley of
+        // deepest pairs, which starts 2.97 mm past the shoulder it rounds (x = 0.043 m, where
+        // the boattail's distance reaches 0.03 m); the reference, the middle of the true
+        // cylinder (x = 0.125 m). They differ by half of that, by definition, not by error.
+        EXPECT_NEAR(e.point, 0.5 * (0.0429705 - 0.04), 2e-5);
+        continue;
+      }
+      EXPECT_LT(e.point, 1e-9);
+      EXPECT_LT(e.impulse, 1e-9);
+      EXPECT_LT(e.velocity, 1e-9);
+      EXPECT_LT(e.rate, 1e-7);
+    }
+  }
 }
 
 // Every reported figure is finite, for every family, with a model that misses (a coarse
