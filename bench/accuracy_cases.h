@@ -16,19 +16,21 @@ inline constexpr double kDepth = 0.3e-3;  // m: the issue's 0.30 mm true depth
 inline constexpr double kSpeed = 10.0;    // m/s closing speed scale
 inline constexpr double kRate = 20.0;     // rad/s body-rate scale (0.15 m arm: 3 m/s)
 
-enum class Family { kSideGlancing, kNoseIntoSide, kEndToEnd, kNearParallel, kRandom };
+enum class Family { kSideGlancing, kNoseIntoSide, kNoseToNose, kNoseIntoBase, kNearParallel, kRandom };
 inline const char* familyName(Family f) {
   switch (f) {
     case Family::kSideGlancing: return "side glancing";
     case Family::kNoseIntoSide: return "nose into side";
-    case Family::kEndToEnd: return "end to end";
+    case Family::kNoseToNose: return "nose to nose";
+    case Family::kNoseIntoBase: return "nose into base";
     case Family::kNearParallel: return "near-parallel";
     case Family::kRandom: return "random";
   }
   return "?";
 }
 inline constexpr Family kFamilies[] = {Family::kSideGlancing, Family::kNoseIntoSide,
-                                       Family::kEndToEnd, Family::kNearParallel, Family::kRandom};
+                                       Family::kNoseToNose,   Family::kNoseIntoBase,
+                                       Family::kNearParallel, Family::kRandom};
 
 namespace detail {
 
@@ -78,10 +80,10 @@ inline void setMotion(ContactCase& c, double centroidX, Draw& draw) {
 // 1 boattail, 2 cylinder, 3 ogive; t from base to nose on each):
 // - side glancing: cylinder on cylinder, axes crossed at 15..90 degrees;
 // - nose into side: A's ogive (t 0.3..0.9) into B's cylinder, any twist;
-// - end to end: nose to nose (ogive t 0.6..0.95 on both) and nose into the flat base (B's
-//   point within 0.8 of the base radius), alternately;
-// - near-parallel: cylinder on cylinder with axes 5..12 degrees apart (the first case exactly
-//   parallel), crossing at the middle of both cylinders;
+// - end to end, as two families: nose to nose (ogive t 0.6..0.95 on both), and nose into the
+//   flat base (B's point within 0.8 of the base radius);
+// - near-parallel: cylinder on cylinder with axes 6..12 degrees apart (the first case exactly
+//   parallel), crossing within 0.15 of the middle of both cylinders;
 // - random: any curved piece of either (boattail, cylinder, ogive t 0.05..0.95), any twist.
 // Azimuths and A's attitude are uniform throughout (they matter to the meshes).
 inline std::vector<ContactCase> familyCases(const RevolutionBody& body, double centroidX,
@@ -105,19 +107,21 @@ inline std::vector<ContactCase> familyCases(const RevolutionBody& body, double c
       case Family::kNoseIntoSide:
         sa = {3, draw.uniform(0.3, 0.9), sa.phi}, sb = {2, draw.uniform(0.15, 0.85), sb.phi};
         break;
-      case Family::kEndToEnd:
-        sa = {3, draw.uniform(0.6, 0.95), sa.phi};
-        if (i % 2 == 0) sb = {3, draw.uniform(0.6, 0.95), sb.phi};
-        else sb = {0, draw.uniform(0.0, 0.8), sb.phi};
+      case Family::kNoseToNose:
+        sa = {3, draw.uniform(0.6, 0.95), sa.phi}, sb = {3, draw.uniform(0.6, 0.95), sb.phi};
+        break;
+      case Family::kNoseIntoBase:
+        sa = {3, draw.uniform(0.6, 0.95), sa.phi}, sb = {0, draw.uniform(0.0, 0.8), sb.phi};
         break;
       case Family::kNearParallel:
-        // Crossing at the middle of both cylinders, 5 to 12 degrees apart (and one exactly
-        // parallel): the overlap, 2 sqrt(4 r depth) / sin(angle) long, stays on the cylinders,
-        // where it is symmetric about the deepest point. Closer to parallel it runs onto the
-        // ogive and boattail, and a line contact has no single true point or normal for a rigid
-        // impulse; those are not scored.
-        sa = {2, 0.5, sa.phi}, sb = {2, 0.5, sb.phi};
-        twist = i == 0 ? 0.0 : (draw.uniform(0, 1) < 0.5 ? -1 : 1) * draw.uniform(5, 12) * deg;
+        // 6 to 12 degrees apart (and one exactly parallel, crossing mid-cylinder), crossing
+        // within 0.15 of the middle of both cylinders: the overlap, 2 sqrt(4 r depth) /
+        // sin(angle) long (at most 114 mm), stays on the cylinders, where it is symmetric about
+        // the deepest point. Closer to parallel it runs onto the ogive and the boattail, and a
+        // line contact has no single true point or normal for a rigid impulse; not scored.
+        sa = {2, draw.uniform(0.35, 0.65), sa.phi}, sb = {2, draw.uniform(0.35, 0.65), sb.phi};
+        twist = (draw.uniform(0, 1) < 0.5 ? -1 : 1) * draw.uniform(6, 12) * deg;
+        if (i == 0) sa.t = sb.t = 0.5, twist = 0.0;
         fromAxis = true;
         break;
       case Family::kRandom: {

@@ -138,11 +138,18 @@ constexpr double kGoalNormalDeg = 0.1, kGoalImpulse = 1e-3, kGoalTimeUs = 5.0;
 // the meshes that bracket it, or the cheapest (dearest) mesh's figure beyond their range. Only
 // meshes that find at least 95% of the contacts count: a coarse mesh that touches in a few
 // lucky poses (a ring vertex on the contact line) reports a small error over those alone.
-double meshNormalAtCost(const std::vector<Result>& results, double timeUs) {
+// `family` empty: all families pooled.
+const ErrorSummary& summaryOf(const Result& r, const std::string& family) {
+  return family.empty() ? r.all : r.byFamily.at(family);
+}
+
+double meshNormalAtCost(const std::vector<Result>& results, double timeUs, const std::string& family = "") {
   std::vector<std::pair<double, double>> meshes;
-  for (const Result& r : results)
-    if (r.model->kind == ModelKind::kMesh && r.all.found >= 0.95 && std::isfinite(r.all.normalP95))
-      meshes.push_back({r.timeUs, r.all.normalP95});
+  for (const Result& r : results) {
+    const ErrorSummary& s = summaryOf(r, family);
+    if (r.model->kind == ModelKind::kMesh && s.found >= 0.95 && std::isfinite(s.normalP95))
+      meshes.push_back({r.timeUs, s.normalP95});
+  }
   std::sort(meshes.begin(), meshes.end());
   if (meshes.empty()) return std::nan("");
   if (timeUs <= meshes.front().first) return meshes.front().second;
@@ -202,7 +209,8 @@ std::string report(const std::vector<Result>& results, const Options& o, int cas
   for (const Result& r : results) {
     const ModelKind k = r.model->kind;
     if (k == ModelKind::kPrimitive || k == ModelKind::kChainTolerance || k == ModelKind::kCanal) continue;
-    if ((k == ModelKind::kChain && r.model->parameter < 16) || (k == ModelKind::kMesh && r.model->parameter < 16))
+    // The asymptotic range: from where the models find most contacts.
+    if ((k == ModelKind::kChain && r.model->parameter < 32) || (k == ModelKind::kMesh && r.model->parameter < 24))
       continue;
     Series& s = series[k];
     s.p.push_back(r.model->parameter);
@@ -214,7 +222,7 @@ std::string report(const std::vector<Result>& results, const Options& o, int cas
   }
   md << "\n### Convergence orders\n\n"
      << "Least-squares slope of log(median error) on log(parameter): error ~ N^-p for chains (N "
-        ">= 16 spheres), ~ n^-p for n x n meshes (n >= 16). The canal has no resolution on this body "
+        ">= 32 spheres), ~ n^-p for n x n meshes (n >= 24). The canal has no resolution on this body "
         "(rho(s) is exact on its segments and on the ogive's arc), so no order: its error is what "
         "its fixed deviation leaves.\n\n"
      << "| model | range | deviation | depth | normal | point | impulse | predicted |\n"
@@ -243,8 +251,10 @@ std::string report(const std::vector<Result>& results, const Options& o, int cas
         "rho = 0.03 m. A contact between two chains lies between 0 and 2 b shallower than the true "
         "one (each surface dips by up to b between spheres), so the median depth error should be "
         "of order b.\n\n"
+     << "The bump's steepest slope, asin(d/(2 rho)), is the scale of the normal error.\n\n"
      << "| N | d mm | bump b mm | d^2/(8 rho) mm | deviation mm | found | median depth error mm | "
-        "depth error / b |\n|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        "depth error / b | slope asin(d/(2 rho)) deg | median normal error deg |\n"
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const Result& r : results) {
     if (r.model->kind != ModelKind::kChain) continue;
     const double d = meshgen::kLength / r.model->parameter;
@@ -252,7 +262,9 @@ std::string report(const std::vector<Result>& results, const Options& o, int cas
     md << "| " << r.model->parameter << " | " << mm(d) << " | " << mm(b) << " | "
        << mm(d * d / (8 * meshgen::kRadius)) << " | " << mm(r.model->deviation) << " | "
        << percent(r.all.found) << " | " << mm(r.all.depthMedian) << " | "
-       << fmt("%.2f", r.all.depthMedian / b) << " |\n";
+       << fmt("%.2f", r.all.depthMedian / b) << " | "
+       << deg(std::asin(std::min(1.0, d / (2 * meshgen::kRadius))) * 180.0 / meshgen::kPi) << " | "
+       << deg(r.all.normalMedian) << " |\n";
   }
 
   md << "\n### The issue's goal\n\n"
@@ -290,36 +302,69 @@ std::string report(const std::vector<Result>& results, const Options& o, int cas
     for (std::size_t i = 0; i < meeting.size(); ++i) md << (i ? ", " : "") << meeting[i];
     md << ".**\n";
   }
+  md << "\nBy family (the same test on each family's cases; the models that meet it, else the "
+        "one with the smallest p95 normal error among those under "
+     << kGoalTimeUs << " us):\n\n| family | meets the goal | best under " << kGoalTimeUs
+     << " us: normal p95 / impulse p95 / us |\n|---|---|---|\n";
+  for (Family f : kFamilies) {
+    const std::string family = familyName(f);
+    std::vector<std::string> names;
+    const Result* best = nullptr;
+    for (const Result& r : results) {
+      const ErrorSummary& s = summaryOf(r, family);
+      if (!(r.timeUs < kGoalTimeUs) || s.found < 1.0) continue;
+      if (!best || s.normalP95 < summaryOf(*best, family).normalP95) best = &r;
+      const double gain = meshNormalAtCost(results, r.timeUs, family) / s.normalP95;
+      if (s.normalP95 <= kGoalNormalDeg && s.impulseP95 <= kGoalImpulse && r.model->kind != ModelKind::kMesh &&
+          gain >= 10.0)
+        names.push_back(r.model->name);
+    }
+    md << "| " << family << " | ";
+    if (names.empty()) md << "none";
+    for (std::size_t i = 0; i < names.size(); ++i) md << (i ? ", " : "") << names[i];
+    md << " | ";
+    if (best) {
+      const ErrorSummary& s = summaryOf(*best, family);
+      md << best->model->name << ": " << deg(s.normalP95) << " / " << percent(s.impulseP95) << " / "
+         << fmt("%.3g", best->timeUs);
+    } else {
+      md << "no model finds every contact";
+    }
+    md << " |\n";
+  }
   md << "\n![error against cost](accuracy-pareto.svg)\n";
   return md.str();
 }
 
 std::string plot(const std::vector<Result>& results) {
-  PlotPanel normal{"Normal error (median, degrees) against cost", "normal error, degrees", {}, kGoalNormalDeg};
-  PlotPanel impulse{"Impulse error (p95, percent) against cost", "impulse error, %", {}, 100 * kGoalImpulse};
+  PlotPanel normal{"Normal error (p95, degrees) against cost", "normal error p95, degrees", {}, kGoalNormalDeg};
+  PlotPanel impulse{"Impulse error (p95, percent) against cost", "impulse error p95, %", {}, 100 * kGoalImpulse};
   for (const Result& r : results) {
     std::string label = r.model->name;
-    for (const char* prefix : {"chain ", "mesh ", "canal ", "FCL "})
+    for (const char* prefix : {"chain ", "mesh ", "FCL "})
       if (label.rfind(prefix, 0) == 0) label = label.substr(std::string(prefix).size());
     if (label.rfind("tol=", 0) == 0) label = label.substr(0, label.find(' '));
     const std::string colour = colourOf(r.model->kind);
-    normal.points.push_back({r.timeUs, r.all.normalMedian, label, colour});
-    impulse.points.push_back({r.timeUs, 100 * r.all.impulseP95, label, colour});
+    // A model that misses contacts has its normal error over the few it finds: a ring, off
+    // the front. Its impulse error counts the misses, so it stays a dot there.
+    const bool misses = r.all.found < 0.95;
+    normal.points.push_back({r.timeUs, r.all.normalP95, label, colour, misses});
+    impulse.points.push_back({r.timeUs, 100 * r.all.impulseP95, label, colour, false});
   }
   std::string svg = svgPlot({normal, impulse}, kGoalTimeUs);
-  // Legend.
   std::string legend;
-  int row = 0;
+  int column = 0;
   for (ModelKind k : {ModelKind::kChain, ModelKind::kChainTolerance, ModelKind::kMesh, ModelKind::kPrimitive,
                       ModelKind::kCanal}) {
     char buf[256];
     std::snprintf(buf, sizeof buf,
                   "<circle cx=\"%d\" cy=\"%d\" r=\"4\" fill=\"%s\"/><text x=\"%d\" y=\"%d\">%s</text>\n",
-                  80 + 110 * row, 34, colourOf(k), 88 + 110 * row, 38, kindName(k));
+                  80 + 120 * column, 36, colourOf(k), 88 + 120 * column, 40, kindName(k));
     legend += buf;
-    ++row;
+    ++column;
   }
-  legend += "<text x=\"640\" y=\"38\">dashed: Pareto front; green: the issue's goal</text>\n";
+  legend += "<text x=\"700\" y=\"40\" font-size=\"10\">ring: finds under 95% of contacts; dashed: Pareto front; "
+            "green: the goal</text>\n";
   svg.insert(svg.rfind("</svg>"), legend);
   return svg;
 }

@@ -16,6 +16,7 @@ struct PlotPoint {
   double error = 0;  // in the panel's unit
   std::string label;
   std::string colour;
+  bool hollow = false;  // drawn as a ring and left off the Pareto front
 };
 
 struct PlotPanel {
@@ -25,7 +26,7 @@ struct PlotPanel {
 };
 
 inline std::string svgPlot(const std::vector<PlotPanel>& panels, double costGoal) {
-  const double w = 520, h = 420, left = 70, right = 20, top = 40, bottom = 50;
+  const double w = 520, h = 440, left = 70, right = 20, top = 60, bottom = 50;
   std::string out;
   char buf[512];
   std::snprintf(buf, sizeof buf,
@@ -89,7 +90,7 @@ inline std::string svgPlot(const std::vector<PlotPanel>& panels, double costGoal
     std::string path;
     double best = 1e300;
     for (const PlotPoint& q : sorted) {
-      if (q.error >= best) continue;
+      if (q.hollow || q.error >= best) continue;
       std::snprintf(buf, sizeof buf, "%s%.1f,%.1f ", path.empty() ? "" : "", X(q.cost),
                     best < 1e300 ? Y(best) : Y(q.error));
       path += buf;
@@ -104,9 +105,10 @@ inline std::string svgPlot(const std::vector<PlotPanel>& panels, double costGoal
     }
     for (const PlotPoint& q : sorted) {
       std::snprintf(buf, sizeof buf,
-                    "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3.5\" fill=\"%s\"/>"
+                    "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3.5\" %s=\"%s\" fill-opacity=\"%s\"/>"
                     "<text x=\"%.1f\" y=\"%.1f\" font-size=\"8\" fill=\"%s\">%s</text>\n",
-                    X(q.cost), Y(q.error), q.colour.c_str(), X(q.cost) + 4, Y(q.error) - 3,
+                    X(q.cost), Y(q.error), q.hollow ? "fill=\"none\" stroke" : "fill",
+                    q.colour.c_str(), q.hollow ? "0" : "1", X(q.cost) + 4, Y(q.error) - 3,
                     q.colour.c_str(), q.label.c_str());
       out += buf;
     }
