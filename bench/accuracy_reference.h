@@ -182,6 +182,7 @@ struct Placement {
 struct ContactCase {
   std::string family;
   std::string where;  // the touching points, e.g. "A piece 3 t 0.52, B piece 2 t 0.31"
+  double touchXA = 0.0, touchXB = 0.0;  // body x of the touching points (base at 0), m
   Placement a, b;
   Vec3 normal = Vec3::UnitZ();  // reference, B towards A
   Vec3 point = Vec3::Zero();    // reference, middle of the overlap
@@ -226,6 +227,7 @@ inline ContactCase touchingCase(const RevolutionBody& bodyA, const SurfaceSpec& 
   c.normal = n;
   c.depth = depth;
   c.point = p0 - 0.5 * depth * n;
+  c.touchXA = pa.pointBody.x(), c.touchXB = pb.pointBody.x();
   c.where = "A piece " + std::to_string(sa.piece) + " t " + std::to_string(sa.t) + ", B piece " +
             std::to_string(sb.piece) + " t " + std::to_string(sb.t);
   return c;

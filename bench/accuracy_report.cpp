@@ -134,6 +134,11 @@ struct Result {
 
 constexpr double kGoalNormalDeg = 0.1, kGoalImpulse = 1e-3, kGoalTimeUs = 5.0;
 
+// Every family's cases whose two touching points both lie beyond the flat base's end zone
+// (x >= the base radius from the base, as revolution_profile.h's side deviation counts): the
+// surface an on-axis sphere family can reach.
+const std::string kBeyondEndZone = "beyond the base's end zone";
+
 // The p95 normal error of the FCL meshes at cost `timeUs`, interpolated in log-log between
 // the meshes that bracket it, or the cheapest (dearest) mesh's figure beyond their range. Only
 // meshes that find at least 95% of the contacts count: a coarse mesh that touches in a few
@@ -185,6 +190,23 @@ std::string report(const std::vector<Result>& results, const Options& o, int cas
        << deg(s.normalP95) << " | " << deg(s.normalMax) << " | " << mm(s.depthMedian) << " | "
        << percent(s.impulseMedian) << " | " << percent(s.impulseP95) << " | " << percent(s.velocityP95)
        << " | " << percent(s.rateP95) << " | " << fmt("%.3g", r.timeUs) << " |\n";
+  }
+
+  md << "\n### Beyond the base's end zone\n\n"
+     << "The cases of every family whose touching points both lie at least one base radius "
+        "(22 mm) from the flat base: the surface a family of spheres centred on the axis can "
+        "reach (model.md section 2; revolution_profile.h's side deviation leaves the same zone "
+        "out). "
+     << summaryOf(results.front(), kBeyondEndZone).cases << " of " << caseCount << " cases.\n\n"
+     << "| model | found | point med | point p95 | normal med | normal p95 | normal max | impulse med "
+        "| impulse p95 | velocity p95 | rate p95 | us/query |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const Result& r : results) {
+    const ErrorSummary& s = summaryOf(r, kBeyondEndZone);
+    md << "| " << r.model->name << " | " << percent(s.found) << " | " << mm(s.pointMedian) << " | "
+       << mm(s.pointP95) << " | " << deg(s.normalMedian) << " | " << deg(s.normalP95) << " | "
+       << deg(s.normalMax) << " | " << percent(s.impulseMedian) << " | " << percent(s.impulseP95) << " | "
+       << percent(s.velocityP95) << " | " << percent(s.rateP95) << " | " << fmt("%.3g", r.timeUs) << " |\n";
   }
 
   md << "\n### By family: normal p95 (degrees) / impulse p95\n\n| model |";
@@ -294,9 +316,10 @@ std::string report(const std::vector<Result>& results, const Options& o, int cas
        << (meets ? "**yes**" : (accurate ? "accurate, not fast" : (fast ? "fast, not accurate" : "no")))
        << " |\n";
   }
-  md << "\n**Verdict: ";
+  md << "\n**Verdict over all " << caseCount << " cases: ";
   if (meeting.empty()) {
-    md << "the goal is not met by any model measured in this run.**\n";
+    md << "the goal is not met by any model measured in this run** (by family, and beyond the "
+          "base's end zone, below).\n";
   } else {
     md << "met by ";
     for (std::size_t i = 0; i < meeting.size(); ++i) md << (i ? ", " : "") << meeting[i];
@@ -306,8 +329,10 @@ std::string report(const std::vector<Result>& results, const Options& o, int cas
         "one with the smallest p95 normal error among those under "
      << kGoalTimeUs << " us):\n\n| family | meets the goal | best under " << kGoalTimeUs
      << " us: normal p95 / impulse p95 / us |\n|---|---|---|\n";
-  for (Family f : kFamilies) {
-    const std::string family = familyName(f);
+  std::vector<std::string> verdictRows;
+  for (Family f : kFamilies) verdictRows.push_back(familyName(f));
+  verdictRows.push_back(kBeyondEndZone);
+  for (const std::string& family : verdictRows) {
     std::vector<std::string> names;
     const Result* best = nullptr;
     for (const Result& r : results) {
@@ -319,7 +344,10 @@ std::string report(const std::vector<Result>& results, const Options& o, int cas
           gain >= 10.0)
         names.push_back(r.model->name);
     }
-    md << "| " << family << " | ";
+    md << "| " << (family == kBeyondEndZone ? "**all families, " + family + "** (" +
+                                                  std::to_string(summaryOf(results.front(), family).cases) + " cases)"
+                                            : family)
+       << " | ";
     if (names.empty()) md << "none";
     for (std::size_t i = 0; i < names.size(); ++i) md << (i ? ", " : "") << names[i];
     md << " | ";
@@ -337,21 +365,23 @@ std::string report(const std::vector<Result>& results, const Options& o, int cas
 }
 
 std::string plot(const std::vector<Result>& results) {
-  PlotPanel normal{"Normal error (p95, degrees) against cost", "normal error p95, degrees", {}, kGoalNormalDeg};
-  PlotPanel impulse{"Impulse error (p95, percent) against cost", "impulse error p95, %", {}, 100 * kGoalImpulse};
+  PlotPanel normal{"Normal p95 (deg), beyond the base's end zone", "normal error p95, degrees", {}, kGoalNormalDeg};
+  PlotPanel impulse{"Impulse p95 (%), beyond the base's end zone", "impulse error p95, %", {}, 100 * kGoalImpulse};
+  PlotPanel impulseAll{"Impulse p95 (%), all cases", "impulse error p95, %", {}, 100 * kGoalImpulse};
   for (const Result& r : results) {
     std::string label = r.model->name;
     for (const char* prefix : {"chain ", "mesh ", "FCL "})
       if (label.rfind(prefix, 0) == 0) label = label.substr(std::string(prefix).size());
     if (label.rfind("tol=", 0) == 0) label = label.substr(0, label.find(' '));
     const std::string colour = colourOf(r.model->kind);
+    const ErrorSummary& beyond = r.byFamily.at(kBeyondEndZone);
     // A model that misses contacts has its normal error over the few it finds: a ring, off
     // the front. Its impulse error counts the misses, so it stays a dot there.
-    const bool misses = r.all.found < 0.95;
-    normal.points.push_back({r.timeUs, r.all.normalP95, label, colour, misses});
-    impulse.points.push_back({r.timeUs, 100 * r.all.impulseP95, label, colour, false});
+    normal.points.push_back({r.timeUs, beyond.normalP95, label, colour, beyond.found < 0.95});
+    impulse.points.push_back({r.timeUs, 100 * beyond.impulseP95, label, colour, false});
+    impulseAll.points.push_back({r.timeUs, 100 * r.all.impulseP95, label, colour, false});
   }
-  std::string svg = svgPlot({normal, impulse}, kGoalTimeUs);
+  std::string svg = svgPlot({normal, impulse, impulseAll}, kGoalTimeUs);
   std::string legend;
   int column = 0;
   for (ModelKind k : {ModelKind::kChain, ModelKind::kChainTolerance, ModelKind::kMesh, ModelKind::kPrimitive,
@@ -363,8 +393,8 @@ std::string plot(const std::vector<Result>& results) {
     legend += buf;
     ++column;
   }
-  legend += "<text x=\"700\" y=\"40\" font-size=\"10\">ring: finds under 95% of contacts; dashed: Pareto front; "
-            "green: the goal</text>\n";
+  legend += "<text x=\"700\" y=\"40\">ring: finds under 95% of the contacts (its normal error is over "
+            "those it finds); dashed: Pareto front; green: the issue's goal</text>\n";
   svg.insert(svg.rfind("</svg>"), legend);
   return svg;
 }
@@ -435,6 +465,8 @@ int run(const Options& o) {
       const CaseErrors e = caseErrors(cases[i], mass, reference[i], m.contact(cases[i]));
       all.push_back(e);
       byFamily[cases[i].family].push_back(e);
+      if (std::min(cases[i].touchXA, cases[i].touchXB) >= meshgen::kBaseRadius)
+        byFamily[kBeyondEndZone].push_back(e);
     }
     r.all = summarise(all);
     for (auto& [family, errors] : byFamily) r.byFamily[family] = summarise(errors);

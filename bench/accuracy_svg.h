@@ -46,7 +46,7 @@ inline std::string svgPlot(const std::vector<PlotPanel>& panels, double costGoal
     if (panel.goal > 0) emin = std::min(emin, panel.goal), emax = std::max(emax, panel.goal);
     cmin = std::min(cmin, costGoal), cmax = std::max(cmax, costGoal);
     const double lc0 = std::floor(std::log10(cmin)), lc1 = std::ceil(std::log10(cmax));
-    const double le0 = std::floor(std::log10(emin)), le1 = std::ceil(std::log10(emax));
+    const double le0 = std::floor(std::log10(emin) - 0.3), le1 = std::ceil(std::log10(emax) + 0.1);
     auto X = [&](double c) { return ox + left + (std::log10(c) - lc0) / (lc1 - lc0) * (w - left - right); };
     auto Y = [&](double e) { return top + (le1 - std::log10(e)) / (le1 - le0) * (h - top - bottom); };
     std::snprintf(buf, sizeof buf, "<text x=\"%.1f\" y=\"20\" font-size=\"13\" font-weight=\"bold\">%s</text>\n",

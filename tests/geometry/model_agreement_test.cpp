@@ -145,11 +145,12 @@ TEST(ModelAgreement, FineMeshDistanceAgreesWithReference) {
     std::vector<double> errors;
     for (const ContactCase& c : cases) {
       const FclSeparation s = fclDistance(mesh, {c.a.origin, c.a.rotation}, mesh, {c.b.origin, c.b.rotation});
-      EXPECT_GE(s.distance, gap - 1e-9) << c.family;  // inscribed: never nearer (float STL-free)
+      EXPECT_GE(s.distance, gap - 1e-9) << c.family;  // inscribed, and lofted in double (no float STL): never nearer
       EXPECT_LE(s.distance, gap + bound) << c.family << " " << t.around;
       errors.push_back(s.distance - gap);
     }
     if (t.along == t.around) ns.push_back(t.around), medians.push_back(quantile(errors, 0.5));
+    // The fine mesh: within both rings' chord sagitta (0.018 mm) and 10 um of meridian chords.
     if (t.around == 128) EXPECT_LT(quantile(errors, 1.0), 2.0 * 0.03 * (1 - std::cos(meshgen::kPi / 128)) + 1e-5);
   }
   const double order = convergenceOrder(ns, medians);
