@@ -41,10 +41,11 @@ class ObserverFanOut final : public SimulationObserver {
 
 std::string quoted(const std::string& s) { return "\"" + s + "\""; }
 
-CollisionSettings collisionSettings(const io::Scene& scene, int maxSweeps) {
+CollisionSettings collisionSettings(const io::Scene& scene, int maxSweeps, int threads) {
   CollisionSettings settings;
   settings.restitution = scene.restitution;
   settings.maxSweeps = maxSweeps;
+  settings.threads = threads;
   return settings;
 }
 
@@ -100,7 +101,7 @@ int simulate(const SimulateOptions& options) {
     return kExitBadInput;
   }
 
-  CollisionService service(collisionSettings(scene, options.maxSweeps));
+  CollisionService service(collisionSettings(scene, options.maxSweeps, options.threads));
   io::registerBodies(scene, service);
 
   std::unique_ptr<io::RunOutputs> outputs;
@@ -150,7 +151,7 @@ int simulate(const SimulateOptions& options) {
 
 int collide(const CollideOptions& options) {
   const io::Scene scene = io::readScene(options.scene);
-  OwningCollisionService service(collisionSettings(scene, options.maxSweeps));
+  OwningCollisionService service(collisionSettings(scene, options.maxSweeps, options.threads));
   for (const io::SceneBody& b : scene.bodies) service.addBody(b.shape, b.mass, b.initial);
   const std::vector<BodyState> before = service.states();
   const CollisionReport report = service.collide();

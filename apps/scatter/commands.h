@@ -22,12 +22,14 @@ struct SimulateOptions {
   std::string picture;  // empty: none
   bool quiet = false;
   int maxSweeps = 1000;
+  int threads = 1;  // CollisionSettings::threads; 0: every core
 };
 int simulate(const SimulateOptions& options);
 
 struct CollideOptions {
   std::string scene;
   int maxSweeps = 1000;
+  int threads = 1;
 };
 int collide(const CollideOptions& options);
 

@@ -31,6 +31,10 @@ int run(int argc, char** argv) {
       ->add_option("--max-sweeps", sim.maxSweeps,
                    "Bound on the sweeps of the impulse resolution loop per check (default 1000)")
       ->check(CLI::Range(1, std::numeric_limits<int>::max()));
+  simulate->add_option("--threads", sim.threads,
+                   "Threads for the collision checks (default 1, 0: every core); results are "
+                   "the same for any count")
+      ->check(CLI::Range(0, 1024));
 
   CollideOptions col;
   CLI::App* collide = app.add_subcommand(
@@ -40,6 +44,10 @@ int run(int argc, char** argv) {
       ->add_option("--max-sweeps", col.maxSweeps,
                    "Bound on the sweeps of the impulse resolution loop (default 1000)")
       ->check(CLI::Range(1, std::numeric_limits<int>::max()));
+  collide->add_option("--threads", col.threads,
+                   "Threads for the collision checks (default 1, 0: every core); results are "
+                   "the same for any count")
+      ->check(CLI::Range(0, 1024));
 
   ImportOptions imp;
   double chainTolerance = 0.0;

@@ -162,6 +162,8 @@ TEST_F(Cli, UsageErrorsExitTwoWithOneLine) {
         "simulate " + quote(scene) + " --out " + quote(dir_ / "o") + " --bogus",
         "simulate " + quote(scene) + " --out " + quote(dir_ / "o") + " --max-sweeps 0",
         "simulate " + quote(scene) + " --out " + quote(dir_ / "o") + " --max-sweeps many",
+        "simulate " + quote(scene) + " --out " + quote(dir_ / "o") + " --threads -1",
+        "collide " + quote(scene) + " --threads two",
         std::string("collide"), std::string("import")}) {
     SCOPED_TRACE(args);
     const Outcome r = scatter(args);
@@ -172,6 +174,18 @@ TEST_F(Cli, UsageErrorsExitTwoWithOneLine) {
   const Outcome help = scatter("--help");
   EXPECT_EQ(help.status, 0);
   EXPECT_NE(help.out.find("simulate"), std::string::npos);
+}
+
+// --threads (docs/interface.md, issue 5 addition): any count gives the same bytes.
+TEST_F(Cli, ThreadCountDoesNotChangeTheAnswer) {
+  const fs::path scene = kSource / "examples/fig5-three-bodies.json";
+  const Outcome one = scatter("collide " + quote(scene) + " --threads 1");
+  ASSERT_EQ(one.status, 0) << one.err;
+  for (const char* threads : {"0", "2", "7"}) {
+    const Outcome other = scatter("collide " + quote(scene) + " --threads " + threads);
+    ASSERT_EQ(other.status, 0) << other.err;
+    EXPECT_EQ(other.out, one.out) << threads;
+  }
 }
 
 TEST_F(Cli, OutIsAFileExitsTwo) {
