@@ -115,7 +115,11 @@ Minimum descend(const Problem& P, double s, double t) {
   m.ka = pieceIndex(A.knots, A.count, s);
   m.kb = pieceIndex(B.knots, B.count, t);
   m.e = P.at(m.s, m.ka, m.t, m.kb);
-  for (int iteration = 0; iteration < 64; ++iteration) {
+  // Each crossing into a neighbouring piece takes up to two iterations (the step to the edge,
+  // the switch), so the bound grows with the pieces: a finely sampled profile has thousands,
+  // and a fixed bound stopped the descent cells short of the minimum.
+  const int maxIterations = 64 + 4 * (A.count + B.count);
+  for (int iteration = 0; iteration < maxIterations; ++iteration) {
     double g[2];
     P.gradient(m.e, g[0], g[1]);
     double* x[2] = {&m.s, &m.t};
@@ -348,7 +352,10 @@ StripGap stripAgainstFamily(const CanalStrip& strip, double behind, const Vec3& 
       // Behind a side band lies the body's whole inside (its axis is nearer to the other
       // side than to this band): only a face's signed region is its own.
       const bool face = strip.nr == 0.0;
-      out.gap = face && height >= -behind ? height - rho : std::numeric_limits<double>::infinity();
+      const bool behindSide =
+          (x - strip.xb) * strip.sideNx + (r - strip.rb) * strip.sideNr <= 0.0;
+      out.gap = face && height >= -behind && behindSide ? height - rho
+                                                        : std::numeric_limits<double>::infinity();
       out.direction = strip.nx * ownerAxis + strip.nr * er;
       return;
     }

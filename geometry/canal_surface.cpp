@@ -54,33 +54,39 @@ bool circleThrough(const Point2& p, const Point2& q, const Point2& w, double& cx
 
 // Do profile points i..j lie on one arc (each within fitTol of the circle through i, the
 // middle one and j), turning one way by less than a half turn, and bulging more than
-// 10 fitTol off their chord (else the segments are as good)?
-bool fitsArc(const std::vector<ProfilePoint>& p, int i, int j, double fitTol, Element& out) {
+// 10 fitTol off their chord (else the segments are as good)? kTooFlat: they fit a circle
+// but do not bulge enough yet: a finely sampled arc starts so, and the caller extends the
+// run instead of giving up on it (a 1 nm-chord ogive was kept as 2790 segments).
+enum class ArcFit { kNo, kTooFlat, kYes };
+
+ArcFit fitsArc(const std::vector<ProfilePoint>& p, int i, int j, double fitTol, Element& out) {
   const int m = (i + j) / 2;
   double cx, cr, radius;
   if (!circleThrough({p[i].x, p[i].r}, {p[m].x, p[m].r}, {p[j].x, p[j].r}, cx, cr, radius))
-    return false;
+    return ArcFit::kNo;  // collinear: a straight run, whose segments are exact
   const double chord = std::hypot(p[j].x - p[i].x, p[j].r - p[i].r);
-  if (!(chord < 2.0 * radius)) return false;
+  if (!(chord < 2.0 * radius)) return ArcFit::kNo;
   const double sagitta = radius - std::sqrt(radius * radius - 0.25 * chord * chord);
-  if (!(sagitta > 10.0 * fitTol)) return false;
+  const bool bulges = sagitta > 10.0 * fitTol;
   double turnSign = 0.0;
   for (int k = i; k <= j; ++k) {
-    if (std::abs(std::hypot(p[k].x - cx, p[k].r - cr) - radius) > fitTol) return false;
+    if (std::abs(std::hypot(p[k].x - cx, p[k].r - cr) - radius) > fitTol) return ArcFit::kNo;
     if (k < j) {
       const double t = cross(p[k].x - cx, p[k].r - cr, p[k + 1].x - cx, p[k + 1].r - cr);
-      if (!(std::abs(t) > 0.0) || t * turnSign < 0.0) return false;
+      if (!(std::abs(t) > 0.0) || t * turnSign < 0.0) return ArcFit::kNo;
       turnSign = t;
     }
   }
   // Less than a half turn: the chord's ends on opposite sides of the centre would say more.
   const double ends = (p[i].x - cx) * (p[j].x - cx) + (p[i].r - cr) * (p[j].r - cr);
-  if (!(ends > -radius * radius + 1e-9 * radius * radius) && chord > 1.9 * radius) return false;
+  if (!(ends > -radius * radius + 1e-9 * radius * radius) && chord > 1.9 * radius)
+    return ArcFit::kNo;
+  if (!bulges) return ArcFit::kTooFlat;
   out.arc = true;
   out.cx = cx;
   out.cr = cr;
   out.radius = radius;
-  return true;
+  return ArcFit::kYes;
 }
 
 ProfileCurve profileCurve(const RevolutionProfile& profile) {
@@ -120,7 +126,9 @@ ProfileCurve profileCurve(const RevolutionProfile& profile) {
     Element arc;
     for (int j = i + 3; j < n; ++j) {
       Element trial;
-      if (!fitsArc(p, i, j, fitTol, trial)) break;
+      const ArcFit fit = fitsArc(p, i, j, fitTol, trial);
+      if (fit == ArcFit::kNo) break;
+      if (fit == ArcFit::kTooFlat) continue;
       best = j;
       arc = trial;
     }
@@ -130,7 +138,27 @@ ProfileCurve profileCurve(const RevolutionProfile& profile) {
       curve.elements.push_back(arc);
       i = best;
     } else {
-      if (index[i] != index[i + 1]) curve.elements.push_back({index[i], index[i + 1]});
+      if (index[i] != index[i + 1]) {
+        // A segment that continues the previous one in the same direction (collinear to
+        // rounding: a densely sampled cone or cylinder) extends it: one piece instead of
+        // thousands, and the flat end's side band (built along the segment next to the rim)
+        // covers the side it should, not one sample's length of it.
+        Element* previous = curve.elements.empty() ? nullptr : &curve.elements.back();
+        if (previous && !previous->arc && previous->v1 == index[i]) {
+          const Point2& a = curve.vertices[previous->v0];
+          const Point2& b = curve.vertices[previous->v1];
+          const Point2& c = curve.vertices[index[i + 1]];
+          const double ux = b.x - a.x, ur = b.r - a.r, wx = c.x - b.x, wr = c.r - b.r;
+          const double along = ux * wx + ur * wr;
+          const double lengths = std::hypot(ux, ur) * std::hypot(wx, wr);
+          if (along > 0.0 && std::abs(cross(ux, ur, wx, wr)) <= 1e-12 * lengths) {
+            previous->v1 = index[i + 1];
+            ++i;
+            continue;
+          }
+        }
+        curve.elements.push_back({index[i], index[i + 1]});
+      }
       ++i;
     }
   }
@@ -341,9 +369,11 @@ CanalSurface canalFromProfile(const RevolutionProfile& profile, double tolerance
   // face, later on a widening boattail). An arc or a step next to the face gets no band.
   auto band = [&](const Point2& rim, const Point2& next, double outwardX) {
     CanalStrip face{rim.x, 0.0, rim.x, rim.r, outwardX, 0.0};
-    canal.strips.push_back(face);
     const double dx = next.x - rim.x, dr = next.r - rim.r;
-    if (dx * outwardX >= 0.0) return;  // a step, or not towards the body
+    if (dx * outwardX >= 0.0) {  // a step, or not towards the body
+      canal.strips.push_back(face);
+      return;
+    }
     const double reach = 2.0 * rim.r;
     const double u = std::min(1.0, reach / std::abs(dx));
     CanalStrip side{rim.x, rim.r, rim.x + u * dx, rim.r + u * dr, 0.0, 0.0};
@@ -354,6 +384,9 @@ CanalSurface canalFromProfile(const RevolutionProfile& profile, double tolerance
       side.nx = -side.nx;
       side.nr = -side.nr;
     }
+    face.sideNx = side.nx;
+    face.sideNr = side.nr;
+    canal.strips.push_back(face);
     canal.strips.push_back(side);
   };
   if (curve.r0 > 0.0 && curve.elements.size() > 1 && !curve.elements[1].arc)

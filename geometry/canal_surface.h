@@ -51,6 +51,11 @@ namespace scatter {
 struct CanalStrip {
   double xa = 0.0, ra = 0.0, xb = 0.0, rb = 0.0;
   double nx = 0.0, nr = 0.0;
+  // Faces only: the outward normal of the side line through the rim (xb, rb), 0 if unknown.
+  // Behind the face counts as inside only behind that line too: a centre beyond the side
+  // near the face's plane is outside the body, and its nearest surface point is not on the
+  // face.
+  double sideNx = 0.0, sideNr = 0.0;
 };
 
 // rho(s) = alpha + beta s + gamma sqrt((s - a)^2 + b2) on one piece (b2 > 0 where gamma != 0,

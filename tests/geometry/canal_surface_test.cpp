@@ -226,6 +226,81 @@ TEST(CanalContact, SphereAgainstConeSideIsTheDistanceToTheSide) {
   EXPECT_LT(previous, 2e-5);
 }
 
+// A profile sampled as finely as a CAD export (thousands of points) must give the same
+// contact as a coarse one: the ogive is still found as its arc, and a long run of pieces
+// (a dense cone: every point a piece) is crossed by the descent, not cut off by it.
+RevolutionProfile denseOgiveProfile(int samples) {
+  RevolutionProfile profile{{{0.0, 0.022}, {0.04, 0.03}, {0.21, 0.03}}};
+  for (int k = 1; k <= samples; ++k) {
+    const double x = 0.21 + 0.09 * k / samples;
+    profile.points.push_back({x, std::sqrt(0.15 * 0.15 - (x - 0.21) * (x - 0.21)) - 0.12});
+  }
+  profile.points.back().r = 0.0;
+  return profile;
+}
+
+TEST(CanalContact, FinelySampledOgiveGivesTheCoarseContact) {
+  const CanalSurface coarse = canalFromProfile(denseOgiveProfile(24), 5e-4);
+  const CanalSurface dense = canalFromProfile(denseOgiveProfile(2800), 5e-4);
+  EXPECT_LT(dense.pieceCount(), 40) << "the dense ogive is not taken as one arc";
+  Random random(41);
+  int found = 0;
+  for (int trial = 0; trial < 64; ++trial) {
+    // A cylinder pressed 0.3 mm into the ogive's side at a random station and roll.
+    const double x = 0.22 + 0.06 * random.uniform(0.0, 1.0);
+    const double surfaceR = std::sqrt(0.15 * 0.15 - (x - 0.21) * (x - 0.21)) - 0.12;
+    const double roll = random.uniform(0.0, 2.0 * M_PI);
+    const Vec3 radial(0.0, std::cos(roll), std::sin(roll));
+    const Vec3 normal = (Vec3(x - 0.21, 0, 0) + (surfaceR + 0.12) * radial).normalized();
+    const Vec3 surface = Vec3(x, 0, 0) + surfaceR * radial;
+    const Vec3 axisB = normal.cross(Vec3::UnitX()).normalized();
+    const CanalSurface rod = canalFromProfile(cylinderProfile(0.2, 0.01), 0.01);
+    const Vec3 originB = surface + (0.01 - 3e-4) * normal - 0.1 * axisB;
+    const auto a = canalContact({&rod, originB, axisB}, {&coarse, Vec3::Zero(), Vec3::UnitX()});
+    const auto b = canalContact({&rod, originB, axisB}, {&dense, Vec3::Zero(), Vec3::UnitX()});
+    ASSERT_TRUE(a) << trial;
+    ASSERT_TRUE(b) << trial;
+    ++found;
+    EXPECT_NEAR(b->depth, a->depth, 1e-9) << trial;
+    EXPECT_LT((b->normal - a->normal).norm(), 1e-7) << trial;
+    EXPECT_LT((b->point - a->point).norm(), 1e-7) << trial;
+  }
+  EXPECT_EQ(found, 64);
+}
+
+TEST(CanalContact, DenseConeIsCrossedPieceByPiece) {
+  // The cone of SphereAgainstConeSideIsTheDistanceToTheSide given as 3000 collinear points
+  // (merged into one side, so the base's side band covers the side by the rim), and as 3000
+  // points that zig-zag by 1e-9 m (3000 pieces the descent must cross): the same closed form.
+  // At f = 0.2 the sphere's centre lies behind the base's plane but outside the side: the
+  // face must not claim it.
+  RevolutionProfile profile;
+  for (int k = 0; k <= 3000; ++k)
+    profile.points.push_back({0.12 * k / 3000.0, 0.04 * (1.0 - k / 3000.0)});
+  RevolutionProfile zigzag = profile;
+  for (std::size_t k = 1; k + 1 < zigzag.points.size(); ++k)
+    zigzag.points[k].r -= (k % 2) * 1e-9;
+  const CanalSurface merged = canalFromProfile(profile, 0.05);
+  EXPECT_LE(merged.pieceCount(), 4);
+  const CanalSurface pieces = canalFromProfile(zigzag, 0.05);
+  EXPECT_GT(pieces.pieceCount(), 1000);
+  const Vec3 along = Vec3(0.12, -0.04, 0).normalized(), out = Vec3(0.04, 0.12, 0).normalized();
+  const CanalSurface ball = canalSphere(0.0, 0.01);
+  // The zig-zag's side band is one sample long (the band follows the segment at the rim), so
+  // by the rim (f = 0.2) only the merged cone is exact: a stated limit of the strips.
+  for (const auto& [cone, f] : {std::pair{&merged, 0.2}, std::pair{&merged, 0.5},
+                                std::pair{&merged, 0.8}, std::pair{&pieces, 0.5},
+                                std::pair{&pieces, 0.8}}) {
+    const Vec3 foot = Vec3(0.0, 0.04, 0.0) + f * Vec3(0.12, -0.04, 0).norm() * along;
+    const auto c = canalContact({&ball, foot + 0.008 * out, Vec3::UnitX()},
+                                {cone, Vec3::Zero(), Vec3::UnitX()});
+    ASSERT_TRUE(c) << f;
+    const double zigzagSlack = cone == &pieces ? 2e-9 : 1e-12;
+    EXPECT_NEAR(c->depth, 0.002, zigzagSlack) << f;
+    EXPECT_LT((c->normal - out).norm(), cone == &pieces ? 1e-6 : 1e-9) << f;
+  }
+}
+
 TEST(CanalContact, DenseChainsConvergeToTheCanal) {
   // The submunition with a cone nose, crossed at random over its side: as N grows the
   // chain's deepest overlap approaches the canal's depth from below (the chain is inside the
