@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iterator>
 #include <limits>
 #include <set>
@@ -300,25 +301,33 @@ std::string base64(const std::vector<unsigned char>& data) {
   return out;
 }
 
+// A glTF binary buffer: the float32 vertices of `points` (each copy moved by one of `offsets`),
+// then the uint16 indices of one outward tetrahedron, little-endian.
+std::vector<unsigned char> tetrahedraBuffer(const std::array<Vec3, 4>& points,
+                                            std::initializer_list<Vec3> offsets) {
+  std::vector<unsigned char> buffer;
+  for (const Vec3& offset : offsets)
+    for (const Vec3& v : points)
+      for (int k = 0; k < 3; ++k) {
+        const float f = static_cast<float>(v(k) + offset(k));
+        unsigned char bytes[4];
+        std::memcpy(bytes, &f, 4);
+        buffer.insert(buffer.end(), bytes, bytes + 4);
+      }
+  for (std::uint16_t i : {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3}) {
+    buffer.push_back(static_cast<unsigned char>(i & 0xff));
+    buffer.push_back(static_cast<unsigned char>(i >> 8));
+  }
+  return buffer;
+}
+
 TEST_F(MeshImport, GltfNestedNodesAndTwoPrimitivesArePlacedByTheirTransforms) {
   // One mesh with two primitives (assimp: two meshes in one node), tetrahedra P and Q = P + 3x,
   // used by node 0 (translation (10, 0, 0)) and by its child node 1 (translation (0, 5, 0),
   // 90 degrees about z, scale 2): four tetrahedra, the child's at T0 T1.
   const std::array<Vec3, 4> p = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
   const Vec3 shift(3.0, 0.0, 0.0);
-  std::vector<unsigned char> buffer;
-  auto putFloat = [&](float f) {
-    unsigned char b[4];
-    std::memcpy(b, &f, 4);
-    buffer.insert(buffer.end(), b, b + 4);
-  };
-  for (const Vec3& offset : {Vec3(Vec3::Zero()), shift})
-    for (const Vec3& v : p)
-      for (int k = 0; k < 3; ++k) putFloat(static_cast<float>(v(k) + offset(k)));
-  for (std::uint16_t i : {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3}) {
-    buffer.push_back(static_cast<unsigned char>(i & 0xff));
-    buffer.push_back(static_cast<unsigned char>(i >> 8));
-  }
+  const std::vector<unsigned char> buffer = tetrahedraBuffer(p, {Vec3(Vec3::Zero()), shift});
   const std::string gltf = R"({
   "asset": {"version": "2.0"},
   "scene": 0,
@@ -373,18 +382,7 @@ TEST_F(MeshImport, GltfSmallNodeTransformIsApplied) {
   // A translation of 4 mm and a scale of 1.005: inside the 1e-2 that assimp's
   // aiMatrix4x4::IsIdentity() would call the identity, and still applied.
   const std::array<Vec3, 4> p = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
-  std::vector<unsigned char> buffer;
-  for (const Vec3& v : p)
-    for (int k = 0; k < 3; ++k) {
-      const float f = static_cast<float>(v(k));
-      unsigned char bytes[4];
-      std::memcpy(bytes, &f, 4);
-      buffer.insert(buffer.end(), bytes, bytes + 4);
-    }
-  for (std::uint16_t i : {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3}) {
-    buffer.push_back(static_cast<unsigned char>(i & 0xff));
-    buffer.push_back(static_cast<unsigned char>(i >> 8));
-  }
+  const std::vector<unsigned char> buffer = tetrahedraBuffer(p, {Vec3(Vec3::Zero())});
   const std::string gltf = R"({
   "asset": {"version": "2.0"},
   "scene": 0,
