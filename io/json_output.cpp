@@ -68,7 +68,11 @@ OrderedJson bodiesJson(const Scene& scene, std::span<const BodyState> states) {
     j["velocity"] = vectorJson(s.velocityInertial);
     j["angular_velocity"] = vectorJson(s.omegaBody);
     j["geometry"] = b.geometryType;
+    // The element model that answered the body's pairs ("auto" resolved), so a reader knows
+    // which of the spheres / deviation fields apply.
+    if (!b.model.empty()) j["model"] = b.model;
     j["spheres"] = b.sphereCount;
+    if (b.canalDeviation) j["canal_deviation"] = *b.canalDeviation;
     if (b.chainDeviation) j["chain_deviation"] = *b.chainDeviation;
     if (b.chainSideDeviation) j["chain_side_deviation"] = *b.chainSideDeviation;
     j["mass"] = b.mass.mass;

@@ -188,6 +188,29 @@ TEST_F(Cli, ThreadCountDoesNotChangeTheAnswer) {
   }
 }
 
+// summary.json names the element model each body ended up with, and the canal's deviation.
+TEST_F(Cli, SummaryNamesEachBodysElementModel) {
+  const Outcome canal = simulate(kSource / "examples/fig5-canal.json", dir_ / "canal");
+  ASSERT_EQ(canal.status, 0) << canal.err;
+  const Json c = Json::parse(slurp(dir_ / "canal" / "summary.json"));
+  int canals = 0;
+  for (const Json& body : c["bodies"]) {
+    ASSERT_TRUE(body.contains("model")) << body.dump();
+    if (body["model"] == "canal") {
+      ++canals;
+      ASSERT_TRUE(body.contains("canal_deviation")) << body.dump();
+      EXPECT_GE(body["canal_deviation"].get<double>(), 0.0);
+    }
+  }
+  EXPECT_GT(canals, 0);
+  const Outcome chain = simulate(kSource / "examples/fig5-three-bodies.json", dir_ / "chain");
+  ASSERT_EQ(chain.status, 0) << chain.err;
+  for (const Json& body : Json::parse(slurp(dir_ / "chain" / "summary.json"))["bodies"]) {
+    EXPECT_EQ(body["model"], "chain") << body.dump();
+    EXPECT_FALSE(body.contains("canal_deviation"));
+  }
+}
+
 TEST_F(Cli, OutIsAFileExitsTwo) {
   const fs::path file = write("occupied", "not a directory");
   const Outcome r = simulate(kSource / "examples/head-on.json", file);
