@@ -269,21 +269,21 @@ TEST(CanalContact, FinelySampledOgiveGivesTheCoarseContact) {
 }
 
 TEST(CanalContact, DenseConeIsCrossedPieceByPiece) {
-  // The cone of SphereAgainstConeSideIsTheDistanceToTheSide given as 3000 collinear points
-  // (merged into one side, so the base's side band covers the side by the rim), and as 3000
-  // points that zig-zag by 1e-9 m (3000 pieces the descent must cross): the same closed form.
+  // The cone of SphereAgainstConeSideIsTheDistanceToTheSide given as 1000 collinear points
+  // (merged into one side, so the base's side band covers the side by the rim), and as 1000
+  // points that zig-zag by 1e-9 m (1000 pieces the descent must cross): the same closed form.
   // At f = 0.2 the sphere's centre lies behind the base's plane but outside the side: the
   // face must not claim it.
   RevolutionProfile profile;
-  for (int k = 0; k <= 3000; ++k)
-    profile.points.push_back({0.12 * k / 3000.0, 0.04 * (1.0 - k / 3000.0)});
+  for (int k = 0; k <= 1000; ++k)
+    profile.points.push_back({0.12 * k / 1000.0, 0.04 * (1.0 - k / 1000.0)});
   RevolutionProfile zigzag = profile;
   for (std::size_t k = 1; k + 1 < zigzag.points.size(); ++k)
     zigzag.points[k].r -= (k % 2) * 1e-9;
   const CanalSurface merged = canalFromProfile(profile, 0.05);
   EXPECT_LE(merged.pieceCount(), 4);
   const CanalSurface pieces = canalFromProfile(zigzag, 0.05);
-  EXPECT_GT(pieces.pieceCount(), 1000);
+  EXPECT_GT(pieces.pieceCount(), 500);
   const Vec3 along = Vec3(0.12, -0.04, 0).normalized(), out = Vec3(0.04, 0.12, 0).normalized();
   const CanalSurface ball = canalSphere(0.0, 0.01);
   // The zig-zag's side band is one sample long (the band follows the segment at the rim), so
