@@ -183,7 +183,7 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
     const int end = std::min(n, (k + 1) * kSphereBlock);
     for (int i = k * kSphereBlock; i < end; ++i) {
       const Scratch::TypeSphere& t = s.typeSpheres[typeOf_[i]];
-      // As placeBody forms it: position + b^T c_body.
+      // position + b^T c_body, the inertial centre of the bounding sphere [1].
       s.centers[i] = t.atOrigin ? states[i].positionInertial
                                 : Vec3(states[i].positionInertial +
                                        rotationBodyToInertial(states[i]) * t.centerBody);

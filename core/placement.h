@@ -12,19 +12,16 @@ namespace scatter {
 
 struct Placement {
   Mat3 rotation;  // b^T
-  Vec3 sphereCenter;
-  double sphereRadius;
   CylinderInertial cylinder;
   Vec3 elementOrigin;  // the chain's origin (chain shapes) or the c.g. (meshes), inertial
   Vec3 chainAxis;      // n_axis = b^T e_x of the chain's own frame [3]
 };
 
-// Rotation, bounding sphere and bounding cylinder: what the prefilters read.
+// Rotation and bounding cylinder: what the orientation test reads. (The bounding sphere of
+// the relative distance test is formed once per body for the broadphase, not per pair.)
 inline Placement placeForPrefilters(const Shape& shape, const BodyState& state) {
   Placement p;
   p.rotation = rotationBodyToInertial(state);
-  p.sphereCenter = state.positionInertial + p.rotation * shape.boundingSphere.centerBody;
-  p.sphereRadius = shape.boundingSphere.radius;
   p.cylinder = placeCylinder(shape.boundingCylinder, state.positionInertial, p.rotation);
   return p;
 }
