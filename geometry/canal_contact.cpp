@@ -6,6 +6,7 @@
 
 #include "geometry/canal_pieces.h"
 #include "geometry/canal_surface.h"
+#include "geometry/contact_average.h"
 #include "geometry/tolerances.h"
 
 namespace scatter {
@@ -519,9 +520,7 @@ std::optional<ElementContact> canalChainContact(const CanalPlacement& canal,
                                                 const ChainPlacement& chain, bool canalIsA) {
   const Family canalFamily = familyOf(canal);
   const SphereChain& spheres = *chain.chain;
-  Vec3 pointSum = Vec3::Zero(), normalSum = Vec3::Zero(), deepestNormal = Vec3::UnitZ();
-  double deepest = -1.0;
-  int count = 0;
+  ContactAverage average;  // the paper's average over the touching spheres [10]-[11]
   // Sphere centres seen from the canal's axis, for a cheap cull before each minimisation.
   const Vec3 d = chain.origin - canal.origin;
   const double s0 = canal.canal->s0(), s1 = canal.canal->s1();
@@ -537,24 +536,9 @@ std::optional<ElementContact> canalChainContact(const CanalPlacement& canal,
     piece.alpha = spheres.radius[l];
     const Family sphere{knots, &piece, 1, spheres.radius[l], true, chain.origin, chain.axis};
     const auto c = canalIsA ? familyContact(canalFamily, sphere) : familyContact(sphere, canalFamily);
-    if (!c) continue;
-    pointSum += c->pointFromB;
-    normalSum += c->normal;
-    if (c->depth > deepest) {
-      deepest = c->depth;
-      deepestNormal = c->normal;
-    }
-    ++count;
+    if (c) average.add(c->pointFromB, c->normal, c->depth);
   }
-  if (count == 0) return std::nullopt;
-  ElementContact contact;
-  contact.pointFromB = pointSum / count;
-  contact.point = (canalIsA ? chain.origin : canal.origin) + contact.pointFromB;
-  const double length = normalSum.norm();
-  contact.normal = length > 1e-9 * count ? Vec3(normalSum / length) : deepestNormal;
-  contact.depth = deepest;
-  contact.touchingPairs = count;
-  return contact;
+  return average.finish(canalIsA ? chain.origin : canal.origin);
 }
 
 }  // namespace scatter

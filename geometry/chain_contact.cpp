@@ -8,44 +8,12 @@
 #include <emmintrin.h>
 #endif
 
+#include "geometry/contact_average.h"
 #include "geometry/sphere_pair_contact.h"
 #include "geometry/tolerances.h"
 
 namespace scatter {
 namespace {
-
-// Sums [10] and [11] over the touching pairs, then averages (model.md section 2).
-struct ContactAverage {
-  Vec3 pointSum = Vec3::Zero();
-  Vec3 normalSum = Vec3::Zero();
-  Vec3 deepestNormal = Vec3::UnitZ();
-  double deepest = -1.0;
-  int count = 0;
-
-  void add(const SpherePairContact& c) {
-    pointSum += c.point;
-    normalSum += c.normal;
-    if (c.depth > deepest) {
-      deepest = c.depth;
-      deepestNormal = c.normal;
-    }
-    ++count;
-  }
-
-  // Points are summed relative to B's c.g. (`origin`): far from the inertial origin the
-  // centres keep their digits, and so do R and the normal [8], [11].
-  std::optional<ElementContact> finish(const Vec3& origin) const {
-    if (count == 0) return std::nullopt;
-    ElementContact contact;
-    contact.pointFromB = pointSum / count;
-    contact.point = origin + contact.pointFromB;
-    const double length = normalSum.norm();
-    contact.normal = length > 1e-9 * count ? Vec3(normalSum / length) : deepestNormal;
-    contact.depth = deepest;
-    contact.touchingPairs = count;
-    return contact;
-  }
-};
 
 double lengthScale(const ChainPlacement& a, const ChainPlacement& b) {
   return a.chain->maxRadius + b.chain->maxRadius;
@@ -239,7 +207,7 @@ std::optional<ElementContact> chainContact(const ChainPlacement& a, const ChainP
           const SpherePairContact pair =
               spherePairContact(centerA, ra[k], centerB, rb[l],
                                 fallback.get(centerA - centerB, ra[k] + rb[l]));
-          if (pair.touching) average.add(pair);
+          if (pair.touching) average.add(pair.point, pair.normal, pair.depth);
         }
       }
     }
@@ -257,7 +225,7 @@ std::optional<ElementContact> chainContactAllPairs(const ChainPlacement& a,
       const SpherePairContact c = spherePairContact(d + a.chain->x[k] * a.axis, a.chain->radius[k],
                                                     b.chain->x[l] * b.axis, b.chain->radius[l],
                                                     fallback);
-      if (c.touching) average.add(c);
+      if (c.touching) average.add(c.point, c.normal, c.depth);
     }
   }
   return average.finish(b.origin);
