@@ -1,9 +1,13 @@
 #include "core/element_test.h"
 
 #include "geometry/canal_surface.h"
-#include "geometry/fcl_geometry.h"
 
 namespace scatter {
+
+FclPose fclPoseOf(const Shape& shape, const Placement& p, const BodyState& state) {
+  if (shape.model == ElementModel::kMesh) return FclPose{state.positionInertial, p.rotation};
+  return FclPose{p.elementOrigin, p.rotation * shape.chainFrameBody};
+}
 
 std::optional<ElementContact> elementTest(const Shape& shapeA, const Placement& a,
                                           const BodyState& stateA, const Shape& shapeB,
@@ -23,12 +27,8 @@ std::optional<ElementContact> elementTest(const Shape& shapeA, const Placement& 
   if (ma == ElementModel::kSphereChain && mb == ElementModel::kCanal)
     return canalChainContact({&shapeB.canal, b.elementOrigin, b.chainAxis},
                              {&shapeA.chain, a.elementOrigin, a.chainAxis}, false);
-  auto fclPose = [](const Shape& shape, const Placement& p, const BodyState& state) {
-    if (shape.model == ElementModel::kMesh) return FclPose{state.positionInertial, p.rotation};
-    return FclPose{p.elementOrigin, p.rotation * shape.chainFrameBody};
-  };
-  auto contact = fclContact(shapeA.fclGeometry(), fclPose(shapeA, a, stateA),
-                            shapeB.fclGeometry(), fclPose(shapeB, b, stateB));
+  auto contact = fclContact(shapeA.fclGeometry(), fclPoseOf(shapeA, a, stateA),
+                            shapeB.fclGeometry(), fclPoseOf(shapeB, b, stateB));
   if (contact) contact->pointFromB = contact->point - b.elementOrigin;
   return contact;
 }

@@ -6,7 +6,9 @@
 #include <stdexcept>
 
 #include "core/broadphase.h"
+#include "core/element_test.h"
 #include "core/host_integrator.h"
+#include "core/placement.h"
 #include "geometry/chain_contact.h"
 #include "geometry/fcl_geometry.h"
 #include "geometry/tolerances.h"
@@ -20,7 +22,7 @@ double spinSpeed(const Shape& shape, const BodyState& state) {
   return shape.isCentredSphere ? 0.0 : state.omegaBody.norm() * bodyReach(shape);
 }
 
-// Two sphere chains: the exact separation over every sphere pair [8]-[9], the nearest pair
+// Two sphere chains (a canal by its chain): the exact separation over every sphere pair [8]-[9], the nearest pair
 // giving the normal [11] and the point [10] (half way across the gap). Centres are formed
 // relative to B's c.g., as the element test does, so far from the origin they keep their
 // digits.
@@ -69,16 +71,11 @@ Separation chainSeparation(const Shape& shapeA, const BodyState& stateA, const S
   return s;
 }
 
-FclPose fclPoseOf(const Shape& shape, const BodyState& state) {
-  const Mat3 rotation = rotationBodyToInertial(state);
-  if (shape.model == ElementModel::kMesh) return {state.positionInertial, rotation};
-  return {state.positionInertial + rotation * shape.chainOriginBody, rotation * shape.chainFrameBody};
-}
-
 // Meshes and mixed pairs: FCL's distance apart, its contact when touching.
 Separation fclSeparation(const Shape& shapeA, const BodyState& stateA, const Shape& shapeB,
                          const BodyState& stateB) {
-  const FclPose poseA = fclPoseOf(shapeA, stateA), poseB = fclPoseOf(shapeB, stateB);
+  const FclPose poseA = fclPoseOf(shapeA, placeBody(shapeA, stateA), stateA);
+  const FclPose poseB = fclPoseOf(shapeB, placeBody(shapeB, stateB), stateB);
   Separation s;
   const FclSeparation apart = fclDistance(shapeA.fclGeometry(), poseA, shapeB.fclGeometry(), poseB);
   Vec3 point, normal;
@@ -179,8 +176,9 @@ Separation bodySeparation(const CollisionService& service, BodyId a, BodyId b,
                           const BodyState& stateA, const BodyState& stateB) {
   const Shape& shapeA = service.shape(a);
   const Shape& shapeB = service.shape(b);
-  Separation s = shapeA.model == ElementModel::kSphereChain &&
-                         shapeB.model == ElementModel::kSphereChain
+  // A canal's shape carries its chain (Shape::chain, the spheres FCL would be given), so
+  // canals take the exact sphere distances too; only meshes need FCL.
+  Separation s = shapeA.model != ElementModel::kMesh && shapeB.model != ElementModel::kMesh
                      ? chainSeparation(shapeA, stateA, shapeB, stateB)
                      : fclSeparation(shapeA, stateA, shapeB, stateB);
   s.contact.bodyA = a;

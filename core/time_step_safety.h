@@ -72,10 +72,10 @@ struct TimeOfImpact {
 };
 
 // Conservative advancement of the pair (a, b) from their states `a0`, `b0` over [0, dt]: at
-// each round the exact separation d of the two bodies (sphere chains: every sphere pair's
-// |R| - rho_k - rho_l [8]-[9]; meshes and mixed pairs: fclDistance) is divided by the travel
-// rate, which bounds how fast d can shrink, so the advanced time never passes the first
-// contact. The rotation part of the rate uses the larger |w| of the start and of the current
+// each round the exact separation d of the two bodies (sphere chains and canals, by their
+// chains: every sphere pair's |R| - rho_k - rho_l [8]-[9]; meshes and mixed pairs:
+// fclDistance) is divided by the travel rate, which bounds how fast d can shrink, so the
+// advanced time never passes the first contact. The rotation part of the rate uses the larger |w| of the start and of the current
 // round (|w| is constant torque-free for axisymmetric bodies). Nullopt when the pair is
 // already within the distance at the start (the host resolves such a pair at once: see
 // core/simulation.h), does not come within it before dt, or the rounds run out.
