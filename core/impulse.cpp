@@ -28,10 +28,14 @@ ContactImpulse resolveContactAtArms(BodyState& a, const MassProperties& massA, c
                                b.omegaBody.norm() * armInertialB.norm();
   if (!(result.approachSpeed > tolerance::kApproachSpeed * velocityScale)) return result;
 
-  result.impulse = impulseMagnitude(restitution, result.approachSpeed, massA, armA, massB, armB);
+  // J q once per body: [36] and [35] read the same (refined for ill-conditioned I, which costs).
+  const Vec3 jqA = inverseInertiaTimes(massA, armA);
+  const Vec3 jqB = inverseInertiaTimes(massB, armB);
+  result.impulse = impulseMagnitudeFromJq(restitution, result.approachSpeed, massA.inverseMass,
+                                          massB.inverseMass, armA, jqA, armB, jqB);
   result.applied = true;
-  applyImpulse(a, massA, result.impulse, normalA, armA);
-  applyImpulse(b, massB, result.impulse, normalB, armB);
+  applyImpulse(a, massA, result.impulse, normalA, jqA);
+  applyImpulse(b, massB, result.impulse, normalB, jqB);
   return result;
 }
 

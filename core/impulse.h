@@ -23,31 +23,30 @@ inline double approachSpeed(const Vec3& normalA, const Vec3& velocityA, const Ve
   return normalA.dot(velocityA) + normalB.dot(velocityB) + armA.dot(omegaA) + armB.dot(omegaB);
 }
 
-// G = (1 + CR) S / (1/m_A + 1/m_B + q_A.J_A q_A + q_B.J_B q_B) [36].
+// G = (1 + CR) S / (1/m_A + 1/m_B + q_A.J_A q_A + q_B.J_B q_B) [36], from J q of each body
+// (formed once per contact: [35] applies the same J q).
+inline double impulseMagnitudeFromJq(double restitution, double approach, double inverseMassA,
+                                     double inverseMassB, const Vec3& armA, const Vec3& jqA,
+                                     const Vec3& armB, const Vec3& jqB) {
+  const double effectiveInverseMass = inverseMassA + inverseMassB + armA.dot(jqA) + armB.dot(jqB);
+  return (1.0 + restitution) * approach / effectiveInverseMass;
+}
+
+// The same with J given as a matrix (the paper's form [36]).
 inline double impulseMagnitude(double restitution, double approach, double inverseMassA,
                                double inverseMassB, const Vec3& armA, const Mat3& inverseInertiaA,
                                const Vec3& armB, const Mat3& inverseInertiaB) {
-  const double effectiveInverseMass = inverseMassA + inverseMassB +
-                                      armA.dot(inverseInertiaA * armA) +
-                                      armB.dot(inverseInertiaB * armB);
-  return (1.0 + restitution) * approach / effectiveInverseMass;
+  return impulseMagnitudeFromJq(restitution, approach, inverseMassA, inverseMassB, armA,
+                                inverseInertiaA * armA, armB, inverseInertiaB * armB);
 }
 
-// The same from the bodies' mass properties, with J q formed by inverseInertiaTimes (refined
-// for badly conditioned tensors: a slender rod's q.J q keeps its digits at cond 1e12).
-inline double impulseMagnitude(double restitution, double approach, const MassProperties& massA,
-                               const Vec3& armA, const MassProperties& massB, const Vec3& armB) {
-  const double effectiveInverseMass = massA.inverseMass + massB.inverseMass +
-                                      armA.dot(inverseInertiaTimes(massA, armA)) +
-                                      armB.dot(inverseInertiaTimes(massB, armB));
-  return (1.0 + restitution) * approach / effectiveInverseMass;
-}
-
-// u+ = u - G n_body / m [34]; w+ = w - G J q [35] (H+ = H - G q in body axes).
+// u+ = u - G n_body / m [34]; w+ = w - G J q [35] (H+ = H - G q in body axes), with J q
+// formed by inverseInertiaTimes (refined for badly conditioned tensors: a slender rod's
+// q.J q keeps its digits at cond 1e12).
 inline void applyImpulse(BodyState& state, const MassProperties& mass, double impulse,
-                         const Vec3& normalOfBody, const Vec3& arm) {
+                         const Vec3& normalOfBody, const Vec3& jq) {
   state.velocityInertial -= (impulse * mass.inverseMass) * normalOfBody;
-  state.omegaBody -= impulse * inverseInertiaTimes(mass, arm);
+  state.omegaBody -= impulse * jq;
 }
 
 struct ContactImpulse {
