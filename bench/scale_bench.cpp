@@ -69,9 +69,14 @@ void BM_Step_Scatter(benchmark::State& state) {
   CollisionService service(settings);
   service.reserveBodies(n);
   for (int i = 0; i < n; ++i) service.addBody(scene.shape, scene.mass);
-  std::vector<BodyState> states = scene.states[0];
+  std::vector<BodyState> states = scene.states[1];
   const std::size_t statesBytes = states.capacity() * sizeof(BodyState);
-  service.collide(states);  // warm: the scratch is sized once
+  // Warm: the scratch is sized, and the heap has once held a step's report (the first report
+  // of 10^6 spheres, 30 MB of contacts, is mapped fresh, a page fault per 4 kB: 110 ms on the
+  // VM, which a host pays once, not every step).
+  service.collide(states);
+  states = scene.states[0];
+  service.collide(states);
   const std::size_t heapBytes = heapInUse() - heapBefore - statesBytes;
   long contacts = 0, impulses = 0;
   int step = 1;

@@ -1,5 +1,6 @@
 add_library(scatter_core
   broadphase.cpp
+  pair_list.cpp
   collision_service.cpp
   element_test.cpp
   host_integrator.cpp

@@ -28,14 +28,6 @@ std::uint64_t hashCell(std::int64_t x, std::int64_t y, std::int64_t z) {
   return h;
 }
 
-// Symmetric in (a, b): |x| of a difference and a sum do not depend on the order, so a pair
-// gets the same answer from whichever side it is found.
-bool boxesOverlap(const Vec3& ca, double ra, const Vec3& cb, double rb) {
-  const double reach = (ra + rb) * (1.0 + kBoxSlack);
-  return std::abs(ca.x() - cb.x()) <= reach && std::abs(ca.y() - cb.y()) <= reach &&
-         std::abs(ca.z() - cb.z()) <= reach;
-}
-
 // Blocks of `block` items over [0, n), on the pool when there is one; fn(begin, end, index).
 template <class F>
 void forBlocks(ThreadPool* pool, int n, int block, F&& fn) {

@@ -26,6 +26,7 @@
 // little while they are few.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <utility>
@@ -68,6 +69,15 @@ inline constexpr double kMaxCrowding = 4.0;
 // far above the few ulps of rounding) makes the box test pass wherever the sphere test's
 // squared, rounded sum passes, so no pair the sphere test accepts is lost at the last bit.
 inline constexpr double kBoxSlack = 0x1p-40;
+
+// The grid's candidate test. Symmetric in (a, b): |x| of a difference and a sum do not depend
+// on the order, so a pair gets the same answer from whichever side it is found. Written without
+// branches (its outcome is unpredictable).
+inline bool boxesOverlap(const Vec3& ca, double ra, const Vec3& cb, double rb) {
+  const double reach = (ra + rb) * (1.0 + kBoxSlack);
+  return (std::abs(ca.x() - cb.x()) <= reach) & (std::abs(ca.y() - cb.y()) <= reach) &
+         (std::abs(ca.z() - cb.z()) <= reach);
+}
 
 // Normal bodies per chunk of chunkCandidates (in cell order): coarse enough that handing a
 // chunk to a thread costs nothing measurable, fine enough that 2-16 threads share the work

@@ -1,6 +1,7 @@
 #include "core/collision_service.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <utility>
@@ -8,6 +9,7 @@
 #include "core/broadphase.h"
 #include "core/element_test.h"
 #include "core/impulse.h"
+#include "core/pair_list.h"
 #include "core/placement.h"
 #include "core/thread_pool.h"
 #include "geometry/orientation_test.h"
@@ -39,19 +41,29 @@ struct CollisionService::Scratch {
   std::vector<TypeSphere> typeSpheres;
   std::vector<Vec3> centers;  // per body: inertial bounding-sphere centre
   std::vector<double> radii;
-  GridBroadphase grid;
+  PairList pairList;
+  int skinBodies = -1;  // the body count `skin` was found for
+  double skin = 0.0;    // metres
   struct Chunk {
     std::vector<BodyPair> candidates;
     std::vector<Contact> contacts;
+    std::vector<ContactLever> levers;  // per contact, when collide() asks for them
     HierarchyCounters counters;
+    // collide(): the isolated contacts' impulses, and the indices of the other contacts.
+    std::vector<AppliedImpulse> impulses;
+    std::vector<int> clustered;
+    int sweeps = 0;
+    bool limitReached = false;
   };
   std::vector<Chunk> chunks;
-  struct ContactFrames {
-    Mat3 a, b;  // b of model.md for the contact's two bodies
-  };
-  std::vector<ContactFrames> frames;  // per contact, during the impulse sweeps
-  std::vector<int> contactStart;  // counting sort of the contacts by bodyA; then impulse stamps
-  std::vector<int> evaluatedAt;   // per contact, during the impulse sweeps
+  int chunksUsed = 0;  // by the last findContacts; their levers in order are the contacts'
+  std::vector<const ContactLever*> leverOf;  // per clustered contact, during the sweeps
+  std::vector<int> contactsBefore;           // per chunk, during collide()
+  std::vector<int> clustered;                // contact indices, during collide()
+  std::vector<int> sweepStart;
+  std::vector<AppliedImpulse> clusteredImpulses, isolatedImpulses;
+  std::vector<int> changedAt;        // per body, during the impulse sweeps
+  std::vector<int> evaluatedAt;      // per contact, during the impulse sweeps
 
   ThreadPool* poolFor(int threads) {
     if (threads <= 1) return nullptr;
@@ -75,6 +87,8 @@ CollisionService::CollisionService(CollisionSettings settings) : settings_(setti
   if (!(settings_.restitution >= 0.0 && settings_.restitution <= 1.0))
     throw std::invalid_argument("restitution must be in [0, 1]");
   if (settings_.maxSweeps < 1) throw std::invalid_argument("maxSweeps must be at least 1");
+  if (!(settings_.pairListSkin >= 0.0 && std::isfinite(settings_.pairListSkin)))
+    throw std::invalid_argument("pairListSkin must be finite and >= 0");
   setThreads(settings_.threads);
 }
 
@@ -142,19 +156,32 @@ ServiceMemory CollisionService::memory() const {
     const Scratch& s = *scratch_;
     m.stepScratch = s.typeSpheres.capacity() * sizeof(Scratch::TypeSphere) +
                     s.centers.capacity() * sizeof(Vec3) + s.radii.capacity() * sizeof(double) +
-                    s.grid.scratchBytes() + s.chunks.capacity() * sizeof(Scratch::Chunk) +
-                    s.contactStart.capacity() * sizeof(int) +
+                    s.pairList.scratchBytes() + s.chunks.capacity() * sizeof(Scratch::Chunk) +
+                    s.changedAt.capacity() * sizeof(int) +
                     s.evaluatedAt.capacity() * sizeof(int) +
-                    s.frames.capacity() * sizeof(Scratch::ContactFrames);
+                    s.leverOf.capacity() * sizeof(const ContactLever*) +
+                    (s.contactsBefore.capacity() + s.clustered.capacity() +
+                     s.sweepStart.capacity()) * sizeof(int) +
+                    (s.clusteredImpulses.capacity() + s.isolatedImpulses.capacity()) *
+                        sizeof(AppliedImpulse);
     for (const Scratch::Chunk& c : s.chunks)
       m.stepScratch += c.candidates.capacity() * sizeof(BodyPair) +
-                       c.contacts.capacity() * sizeof(Contact);
+                       c.contacts.capacity() * sizeof(Contact) +
+                       c.levers.capacity() * sizeof(ContactLever) +
+                       c.impulses.capacity() * sizeof(AppliedImpulse) +
+                       c.clustered.capacity() * sizeof(int);
   }
   return m;
 }
 
 std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> states,
                                                     HierarchyCounters* countersOut) const {
+  return findContactsWith(states, countersOut, false);
+}
+
+std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyState> states,
+                                                        HierarchyCounters* countersOut,
+                                                        bool withLevers) const {
   const int n = bodyCount();
   if (static_cast<int>(states.size()) != n)
     throw std::invalid_argument("findContacts: one state per registered body expected");
@@ -191,10 +218,17 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
     }
   });
 
+  // Candidates come in (a, b) order, chunk after chunk (the pair list's order, or the rows of
+  // the all-pairs loop), so the contacts of the chunks joined in chunk order are in (bodyA,
+  // bodyB) order: the same list whatever the chunking and the threads.
   int chunkCount = 0;
   if (on.broadphase) {
-    s.grid.build(s.centers, s.radii, pool);
-    chunkCount = s.grid.chunkCount();
+    if (s.skinBodies != n) {
+      s.skin = settings_.pairListSkin * medianBoundingRadius();
+      s.skinBodies = n;
+    }
+    s.pairList.update(s.centers, s.radii, s.skin, pool);
+    chunkCount = s.pairList.chunkCount();
   } else {
     chunkCount = (n + kAllPairsRows - 1) / kAllPairsRows;
   }
@@ -204,10 +238,11 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
     Scratch::Chunk& chunk = s.chunks[k];
     chunk.candidates.clear();
     chunk.contacts.clear();
+    chunk.levers.clear();
     HierarchyCounters& counters = chunk.counters;
     counters = {};
     if (on.broadphase) {
-      s.grid.chunkCandidates(k, chunk.candidates);
+      s.pairList.chunkCandidates(k, chunk.candidates);
     } else {
       const int end = std::min(n, (k + 1) * kAllPairsRows);
       for (int i = k * kAllPairsRows; i < end; ++i)
@@ -216,12 +251,10 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
     counters.broadphase.pairsPassed = chunk.candidates.size();
     const std::size_t candidateCount = chunk.candidates.size();
     for (std::size_t c = 0; c < candidateCount; ++c) {
-      // The pairs come in cell order, so their ids (and the host's states) are all over
-      // memory: the centres and states of a pair a few ahead are fetched while this one is
-      // tested (a cache miss each otherwise, most of the stage's time at 72,200 bodies).
+      // bodyA runs in order, bodyB is anywhere in memory: the centres and states of a pair a
+      // few ahead are fetched while this one is tested (a cache miss each otherwise).
       if (c + kPrefetchAhead < candidateCount) {
         const auto [pi, pj] = chunk.candidates[c + kPrefetchAhead];
-        __builtin_prefetch(&s.centers[pi]);
         __builtin_prefetch(&s.centers[pj]);
         __builtin_prefetch(&states[pi]);
         __builtin_prefetch(reinterpret_cast<const char*>(&states[pi]) + 64);
@@ -238,6 +271,7 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
       const Shape& shapeB = *shapes_[types_[typeOf_[j]].shape];
       std::optional<ElementContact> element;
       Vec3 fromB;
+      Mat3 rotationA, rotationB;  // b^T of each body, for the lever
       if (shapeA.isCentredSphere && shapeB.isCentredSphere) {
         // Two spheres centred on their c.g.s: the orientation test has nothing to add, and the
         // element test [8]-[11] reads neither attitude (one sphere at x = 0 on any axis), so
@@ -247,6 +281,8 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
                                {&shapeB.chain, states[j].positionInertial, Vec3::UnitX()});
         if (!element) continue;
         fromB = element->pointFromB;
+        rotationA = rotationBodyToInertial(states[i]);  // only the lever reads them
+        rotationB = rotationBodyToInertial(states[j]);
       } else {
         Placement a = placeForPrefilters(shapeA, states[i]);
         Placement b = placeForPrefilters(shapeB, states[j]);
@@ -263,133 +299,215 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
         // Arms [24] from B's placement: exact differences of nearby positions, never of the
         // far-from-origin point (see Contact::armA).
         fromB = element->pointFromB + (b.elementOrigin - states[j].positionInertial);
+        rotationA = a.rotation;
+        rotationB = b.rotation;
       }
       ++counters.element.pairsPassed;
       const Vec3 bToA = states[j].positionInertial - states[i].positionInertial;
-      chunk.contacts.push_back({i, j, element->point, element->normal, element->depth,
-                                element->touchingPairs, fromB + bToA, fromB});
+      const Contact& contact = chunk.contacts.emplace_back(
+          Contact{i, j, element->point, element->normal, element->depth, element->touchingPairs,
+                  fromB + bToA, fromB});
+      if (withLevers) {
+        const Mat3 dcmA = rotationA.transpose(), dcmB = rotationB.transpose();  // b [24]
+        chunk.levers.push_back(contactLever(massProperties(i), dcmA, contact.armA,
+                                            massProperties(j), dcmB, contact.armB,
+                                            contact.normalInertial));
+      }
     }
   });
 
-  // Merge: counters summed (integers: any order gives the same), contacts put in (bodyA,
-  // bodyB) order by a counting sort on bodyA and an insertion sort of each (short) bucket by
-  // bodyB. Every pair is found once, so that order is total and the list is the same whatever
-  // the chunking and the threads.
-  HierarchyCounters counters;
+  HierarchyCounters counters;  // integers: any order of summing gives the same
   std::size_t contactCount = 0;
   for (int k = 0; k < chunkCount; ++k) {
     counters += s.chunks[k].counters;
     contactCount += s.chunks[k].contacts.size();
   }
   counters.broadphase.pairsIn = static_cast<std::uint64_t>(n) * (n > 0 ? n - 1 : 0) / 2;
-  std::vector<Contact> contacts(contactCount);
-  if (contactCount > 0) {
-    s.contactStart.assign(static_cast<std::size_t>(n) + 1, 0);
-    for (int k = 0; k < chunkCount; ++k)
-      for (const Contact& c : s.chunks[k].contacts) ++s.contactStart[c.bodyA + 1];
-    for (int a = 0; a < n; ++a) s.contactStart[a + 1] += s.contactStart[a];
-    for (int k = 0; k < chunkCount; ++k) {
-      const std::vector<Contact>& from = s.chunks[k].contacts;
-      for (std::size_t q = 0; q < from.size(); ++q) {
-        if (q + kPrefetchAhead < from.size())
-          __builtin_prefetch(&contacts[s.contactStart[from[q + kPrefetchAhead].bodyA]], 1);
-        contacts[s.contactStart[from[q].bodyA]++] = from[q];
-      }
-    }
-    // contactStart[a] is now the end of a's bucket.
-    int begin = 0;
-    for (int a = 0; a < n; ++a) {
-      const int end = s.contactStart[a];
-      for (int p = begin + 1; p < end; ++p)
-        for (int q = p; q > begin && contacts[q - 1].bodyB > contacts[q].bodyB; --q)
-          std::swap(contacts[q - 1], contacts[q]);
-      begin = end;
-    }
-  }
+  std::vector<Contact> contacts;
+  contacts.reserve(contactCount);
+  for (int k = 0; k < chunkCount; ++k)
+    contacts.insert(contacts.end(), s.chunks[k].contacts.begin(), s.chunks[k].contacts.end());
+  s.chunksUsed = chunkCount;
   if (countersOut) *countersOut = counters;
   return contacts;
 }
 
+double CollisionService::medianBoundingRadius() const {
+  // Over bodies, from the types' radii and how many bodies each has (exact: no rounding).
+  std::vector<std::pair<double, int>> byRadius(types_.size());
+  for (std::size_t t = 0; t < types_.size(); ++t)
+    byRadius[t] = {shapes_[types_[t].shape]->boundingSphere.radius, 0};
+  for (std::uint32_t t : typeOf_) ++byRadius[t].second;
+  std::sort(byRadius.begin(), byRadius.end());
+  long seen = 0;
+  const long half = static_cast<long>(typeOf_.size()) / 2;
+  for (const auto& [radius, count] : byRadius) {
+    seen += count;
+    if (seen > half) return std::isfinite(radius) ? radius : 0.0;
+  }
+  return 0.0;
+}
+
 CollisionReport CollisionService::collide(std::span<BodyState> states) {
   CollisionReport report;
-  report.contacts = findContacts(states, &report.counters);
+  report.contacts = findContactsWith(states, &report.counters, true);
   totals_ += report.counters;
   if (report.contacts.empty()) return report;
 
-  // Attitudes do not change during the impulses: b of both bodies once per contact, in the
-  // scratch (sized by the contacts, kept between steps: a fresh 20 MB each step cost more in
-  // page faults on the VM than the frames themselves).
-  const int contactCount = static_cast<int>(report.contacts.size());
-  std::vector<Scratch::ContactFrames>& dcm = scratch().frames;
-  dcm.resize(report.contacts.size());
-  const auto frames = [&](int block) {
-    const int end = std::min(contactCount, (block + 1) * kSphereBlock);
-    for (int k = block * kSphereBlock; k < end; ++k) {
-      if (k + static_cast<int>(kPrefetchAhead) < end) {  // see the pair loop of findContacts
-        const Contact& ahead = report.contacts[k + kPrefetchAhead];
-        __builtin_prefetch(&states[ahead.bodyA]);
-        __builtin_prefetch(&states[ahead.bodyB]);
-      }
-      dcm[k].a = rotationBodyToInertial(states[report.contacts[k].bodyA]).transpose();
-      dcm[k].b = rotationBodyToInertial(states[report.contacts[k].bodyB]).transpose();
-    }
-  };
-  const int frameBlocks = (contactCount + kSphereBlock - 1) / kSphereBlock;
-  if (ThreadPool* pool = scratch().activePool)
-    pool->parallelFor(frameBlocks, frames);
-  else
-    for (int block = 0; block < frameBlocks; ++block) frames(block);
-  // A contact whose two bodies got no impulse since it was last found not approaching would
-  // find the same S (the same bits: nothing it reads has changed), so a sweep after the first
-  // skips it; only contacts next to an impulse are looked at again. The results are those of
-  // evaluating every contact in every sweep. Stamps: changedAt[body] = the clock at the body's
-  // last impulse (the contact sort's buffer, free now, zeroed), evaluatedAt[k] = the clock
-  // when contact k was last evaluated.
+  // The resolution loop of [36] is a sequence of sweeps over the contacts in (bodyA, bodyB)
+  // order, repeated until none applies an impulse. A contact that is its two bodies' only one
+  // (isolated: most of them in a sparse scene) shares no body with any other, so its
+  // evaluations are the same whenever they run: it is evaluated in sweep 0, then again in each
+  // sweep after one in which it applied an impulse. Those run on the pair-test threads, chunk
+  // by chunk; the other contacts run in the sweeps on this thread. The impulses are then put
+  // in (sweep, contact) order, the order of one loop over every contact: the results are
+  // those of that loop, bit for bit, for any thread count.
   Scratch& s = scratch();
   const int n = bodyCount();
-  std::vector<int>& changedAt = s.contactStart;
-  changedAt.assign(static_cast<std::size_t>(n), 0);
-  s.evaluatedAt.assign(report.contacts.size(), 0);
+  const int chunkCount = s.chunksUsed;
+  std::vector<int>& contactsBefore = s.contactsBefore;  // per chunk: its first contact's index
+  contactsBefore.assign(static_cast<std::size_t>(chunkCount) + 1, 0);
+  for (int k = 0; k < chunkCount; ++k)
+    contactsBefore[k + 1] = contactsBefore[k] + static_cast<int>(s.chunks[k].contacts.size());
+  // Contacts per body, then (below) reused as changedAt for the bodies of clustered contacts.
+  std::vector<int>& degree = s.changedAt;
+  degree.assign(static_cast<std::size_t>(n), 0);
+  for (const Contact& c : report.contacts) {
+    ++degree[c.bodyA];
+    ++degree[c.bodyB];
+  }
+  const int maxSweeps = settings_.maxSweeps;
+  const double restitution = settings_.restitution;
+  const auto isolatedChunk = [&](int k) {
+    Scratch::Chunk& chunk = s.chunks[k];
+    chunk.impulses.clear();
+    chunk.clustered.clear();
+    chunk.sweeps = 0;
+    chunk.limitReached = false;
+    for (std::size_t q = 0; q < chunk.contacts.size(); ++q) {
+      const Contact& c = chunk.contacts[q];
+      const int index = contactsBefore[k] + static_cast<int>(q);
+      if (degree[c.bodyA] != 1 || degree[c.bodyB] != 1) {
+        chunk.clustered.push_back(index);
+        continue;
+      }
+      int sweep = 0;
+      for (; sweep < maxSweeps; ++sweep) {
+        const ContactImpulse r = resolveContactWithLever(states[c.bodyA], states[c.bodyB],
+                                                         chunk.levers[q], c.normalInertial,
+                                                         restitution);
+        if (!r.applied) break;
+        chunk.impulses.push_back({index, c.bodyA, c.bodyB, r.approachSpeed, r.impulse, sweep});
+      }
+      // Evaluated in sweeps 0..sweep (the last found it not approaching), or in all of them
+      // with an impulse in the last: the bound is reached.
+      chunk.sweeps = std::max(chunk.sweeps, sweep == maxSweeps ? maxSweeps : sweep + 1);
+      chunk.limitReached |= sweep == maxSweeps;
+    }
+  };
+  if (ThreadPool* pool = s.activePool)
+    pool->parallelFor(chunkCount, isolatedChunk);
+  else
+    for (int k = 0; k < chunkCount; ++k) isolatedChunk(k);
+
+  // The clustered contacts. A contact whose two bodies got no impulse since it was last found
+  // not approaching would find the same S (the same bits: nothing it reads has changed), so a
+  // sweep after the first skips it; only contacts next to an impulse are looked at again.
+  // Stamps: changedAt[body] = the clock at the body's last impulse, evaluatedAt[q] = the clock
+  // when clustered contact q was last evaluated.
+  std::vector<int>& clustered = s.clustered;
+  std::vector<const ContactLever*>& levers = s.leverOf;
+  clustered.clear();
+  levers.clear();
+  for (int k = 0; k < chunkCount; ++k)
+    for (int index : s.chunks[k].clustered) {
+      clustered.push_back(index);
+      levers.push_back(&s.chunks[k].levers[index - contactsBefore[k]]);
+    }
+  std::vector<int>& changedAt = degree;
+  for (int index : clustered) {
+    changedAt[report.contacts[index].bodyA] = 0;
+    changedAt[report.contacts[index].bodyB] = 0;
+  }
+  s.evaluatedAt.assign(clustered.size(), 0);
+  std::vector<AppliedImpulse>& clusteredImpulses = s.clusteredImpulses;
+  clusteredImpulses.clear();
   int clock = 1;
   constexpr int kClockLimit = 0x7fffff00;  // past it (10^9 impulses), every contact every sweep
-  for (int sweep = 0; sweep < settings_.maxSweeps; ++sweep) {
+  int sweeps = 0;
+  bool limitReached = false;
+  for (int sweep = 0; sweep < maxSweeps; ++sweep) {
     bool anyApplied = false;
-    for (std::size_t k = 0; k < report.contacts.size(); ++k) {
-      const Contact& c = report.contacts[k];
-      if (sweep == 0 && k + kPrefetchAhead < report.contacts.size()) {
-        const Contact& ahead = report.contacts[k + kPrefetchAhead];
+    for (std::size_t q = 0; q < clustered.size(); ++q) {
+      const Contact& c = report.contacts[clustered[q]];
+      if (sweep == 0 && q + kPrefetchAhead < clustered.size()) {
+        const Contact& ahead = report.contacts[clustered[q + kPrefetchAhead]];
         for (const BodyState* st : {&states[ahead.bodyA], &states[ahead.bodyB]}) {
           __builtin_prefetch(st, 1);
           __builtin_prefetch(reinterpret_cast<const char*>(st) + 64, 1);
         }
       }
-      if (sweep > 0 && clock < kClockLimit && changedAt[c.bodyA] <= s.evaluatedAt[k] &&
-          changedAt[c.bodyB] <= s.evaluatedAt[k])
+      if (sweep > 0 && clock < kClockLimit && changedAt[c.bodyA] <= s.evaluatedAt[q] &&
+          changedAt[c.bodyB] <= s.evaluatedAt[q])
         continue;
-      s.evaluatedAt[k] = clock;
-      const ContactImpulse r = resolveContactAtArms(
-          states[c.bodyA], massProperties(c.bodyA), dcm[k].a, states[c.bodyB],
-          massProperties(c.bodyB), dcm[k].b, c.armA, c.armB, c.normalInertial,
-          settings_.restitution);
+      s.evaluatedAt[q] = clock;
+      const ContactImpulse r = resolveContactWithLever(states[c.bodyA], states[c.bodyB], *levers[q],
+                                                       c.normalInertial, restitution);
       if (!r.applied) continue;
       anyApplied = true;
       if (clock < kClockLimit) ++clock;
       changedAt[c.bodyA] = changedAt[c.bodyB] = clock;
-      report.impulses.push_back(
-          {static_cast<int>(k), c.bodyA, c.bodyB, r.approachSpeed, r.impulse, sweep});
+      clusteredImpulses.push_back({clustered[q], c.bodyA, c.bodyB, r.approachSpeed, r.impulse, sweep});
     }
-    report.sweeps = sweep + 1;
-    if (!anyApplied) return report;
+    sweeps = sweep + 1;
+    if (!anyApplied) break;
+    limitReached = sweep + 1 == maxSweeps;
   }
+  for (int k = 0; k < chunkCount; ++k) {
+    sweeps = std::max(sweeps, s.chunks[k].sweeps);
+    limitReached |= s.chunks[k].limitReached;
+  }
+  report.sweeps = sweeps;
+
+  // (sweep, contact) order: the isolated contacts' impulses bucketed by sweep (stably, so in
+  // contact order within one), merged sweep by sweep with the clustered ones (already in that
+  // order).
+  std::vector<int>& sweepStart = s.sweepStart;
+  sweepStart.assign(static_cast<std::size_t>(sweeps) + 1, 0);
+  std::size_t isolatedCount = 0;
+  for (int k = 0; k < chunkCount; ++k) {
+    isolatedCount += s.chunks[k].impulses.size();
+    for (const AppliedImpulse& a : s.chunks[k].impulses) ++sweepStart[a.sweep + 1];
+  }
+  for (int w = 0; w < sweeps; ++w) sweepStart[w + 1] += sweepStart[w];
+  std::vector<AppliedImpulse>& isolated = s.isolatedImpulses;
+  isolated.resize(isolatedCount);
+  for (int k = 0; k < chunkCount; ++k)
+    for (const AppliedImpulse& a : s.chunks[k].impulses) isolated[sweepStart[a.sweep]++] = a;
+  report.impulses.reserve(isolatedCount + clusteredImpulses.size());
+  std::size_t p = 0, q = 0;  // into isolated, clusteredImpulses
+  const auto before = [](const AppliedImpulse& x, const AppliedImpulse& y) {
+    return x.sweep != y.sweep ? x.sweep < y.sweep : x.contactIndex < y.contactIndex;
+  };
+  while (p < isolated.size() || q < clusteredImpulses.size()) {
+    if (q == clusteredImpulses.size() ||
+        (p < isolated.size() && before(isolated[p], clusteredImpulses[q])))
+      report.impulses.push_back(isolated[p++]);
+    else
+      report.impulses.push_back(clusteredImpulses[q++]);
+  }
+  if (!limitReached) return report;
+
   // The bound was reached: say whether something still approaches.
-  for (std::size_t k = 0; k < report.contacts.size(); ++k) {
-    const Contact& c = report.contacts[k];
-    BodyState a = states[c.bodyA], b = states[c.bodyB];
-    if (resolveContactAtArms(a, massProperties(c.bodyA), dcm[k].a, b, massProperties(c.bodyB),
-                             dcm[k].b, c.armA, c.armB, c.normalInertial, settings_.restitution)
-            .applied) {
-      report.sweepLimitReached = true;
-      break;
+  for (int k = 0; k < chunkCount && !report.sweepLimitReached; ++k) {
+    const Scratch::Chunk& chunk = s.chunks[k];
+    for (std::size_t q2 = 0; q2 < chunk.contacts.size(); ++q2) {
+      const Contact& c = chunk.contacts[q2];
+      BodyState a = states[c.bodyA], b = states[c.bodyB];
+      if (resolveContactWithLever(a, b, chunk.levers[q2], c.normalInertial, restitution).applied) {
+        report.sweepLimitReached = true;
+        break;
+      }
     }
   }
   return report;

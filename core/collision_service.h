@@ -61,6 +61,12 @@ struct CollisionSettings {
   // 10^4 bodies takes about a millisecond, and waking the workers for each of its parallel
   // passes costs more than they save (measured on a shared 2-core VM). Same results either way.
   int minBodiesForThreads = 20000;
+  // The broadphase keeps its candidate pairs between calls (a Verlet list, core/pair_list.h)
+  // with this skin, in units of the bodies' median bounding radius: the list is rebuilt only
+  // once the bodies have moved relative to one another by more than the skin on some axis.
+  // Larger: rebuilt less often, but more pairs to filter each step. 0: rebuilt every call.
+  // The contacts are the same for any value (the candidates are), only the cost differs.
+  double pairListSkin = 0.5;
 };
 
 struct CollisionReport {
@@ -84,8 +90,8 @@ struct ServiceMemory {
 
 class CollisionService {
  public:
-  // Throws std::invalid_argument for a restitution outside [0, 1], maxSweeps < 1 or
-  // threads < 0.
+  // Throws std::invalid_argument for a restitution outside [0, 1], maxSweeps < 1,
+  // threads < 0 or a negative or non-finite pairListSkin.
   explicit CollisionService(CollisionSettings settings = {});
   ~CollisionService();
   // A copy has the same bodies and settings, and its own (empty) scratch and threads.
@@ -135,6 +141,10 @@ class CollisionService {
   };
   struct Scratch;  // a step's buffers and the thread pool (collision_service.cpp)
   Scratch& scratch() const;
+  // findContacts, and with each contact's ContactLever in the scratch if withLevers.
+  std::vector<Contact> findContactsWith(std::span<const BodyState> states,
+                                        HierarchyCounters* counters, bool withLevers) const;
+  double medianBoundingRadius() const;
 
   CollisionSettings settings_;
   std::vector<std::shared_ptr<const Shape>> shapes_;

@@ -23,13 +23,19 @@ inline double approachSpeed(const Vec3& normalA, const Vec3& velocityA, const Ve
   return normalA.dot(velocityA) + normalB.dot(velocityB) + armA.dot(omegaA) + armB.dot(omegaB);
 }
 
+// The denominator of [36]: 1/m_A + 1/m_B + q_A.J_A q_A + q_B.J_B q_B.
+inline double effectiveInverseMass(double inverseMassA, double inverseMassB, const Vec3& armA,
+                                   const Vec3& jqA, const Vec3& armB, const Vec3& jqB) {
+  return inverseMassA + inverseMassB + armA.dot(jqA) + armB.dot(jqB);
+}
+
 // G = (1 + CR) S / (1/m_A + 1/m_B + q_A.J_A q_A + q_B.J_B q_B) [36], from J q of each body
 // (formed once per contact: [35] applies the same J q).
 inline double impulseMagnitudeFromJq(double restitution, double approach, double inverseMassA,
                                      double inverseMassB, const Vec3& armA, const Vec3& jqA,
                                      const Vec3& armB, const Vec3& jqB) {
-  const double effectiveInverseMass = inverseMassA + inverseMassB + armA.dot(jqA) + armB.dot(jqB);
-  return (1.0 + restitution) * approach / effectiveInverseMass;
+  return (1.0 + restitution) * approach /
+         effectiveInverseMass(inverseMassA, inverseMassB, armA, jqA, armB, jqB);
 }
 
 // The same with J given as a matrix (the paper's form [36]).
@@ -43,10 +49,45 @@ inline double impulseMagnitude(double restitution, double approach, double inver
 // u+ = u - G n_body / m [34]; w+ = w - G J q [35] (H+ = H - G q in body axes), with J q
 // formed by inverseInertiaTimes (refined for badly conditioned tensors: a slender rod's
 // q.J q keeps its digits at cond 1e12).
+inline void applyImpulse(BodyState& state, double inverseMass, double impulse,
+                         const Vec3& normalOfBody, const Vec3& jq) {
+  state.velocityInertial -= (impulse * inverseMass) * normalOfBody;
+  state.omegaBody -= impulse * jq;
+}
 inline void applyImpulse(BodyState& state, const MassProperties& mass, double impulse,
                          const Vec3& normalOfBody, const Vec3& jq) {
-  state.velocityInertial -= (impulse * mass.inverseMass) * normalOfBody;
-  state.omegaBody -= impulse * jq;
+  applyImpulse(state, mass.inverseMass, impulse, normalOfBody, jq);
+}
+
+// What [24], [33] and [36] read of a contact that stays fixed while it is resolved: the
+// positions and attitudes do not change during the impulses, so the collision service forms
+// this once per contact (where the contact is found, on the pair-test threads) and each
+// evaluation of the resolution loop reads only the velocities.
+struct ContactLever {
+  Vec3 armA = Vec3::Zero(), armB = Vec3::Zero();  // q_A, q_B [24], body axes
+  Vec3 jqA = Vec3::Zero(), jqB = Vec3::Zero();    // J q of each body, body axes [35]
+  double effectiveInverseMass = 0.0;              // the denominator of [36]
+  double inverseMassA = 0.0, inverseMassB = 0.0;
+  double armLengthA = 0.0, armLengthB = 0.0;  // |r_A|, |r_B| (for the approach threshold)
+};
+
+// `dcmA`, `dcmB`: b of each body; arms r = c - R (inertial) and the normal of B, B towards A.
+inline ContactLever contactLever(const MassProperties& massA, const Mat3& dcmA,
+                                 const Vec3& armInertialA, const MassProperties& massB,
+                                 const Mat3& dcmB, const Vec3& armInertialB, const Vec3& normal) {
+  ContactLever l;
+  l.armA = impulseMomentArm(dcmA, armInertialA, -normal);  // n_A = -n [18]
+  l.armB = impulseMomentArm(dcmB, armInertialB, normal);
+  // J q once per body: [36] and [35] read the same (refined for ill-conditioned I, which costs).
+  l.jqA = inverseInertiaTimes(massA, l.armA);
+  l.jqB = inverseInertiaTimes(massB, l.armB);
+  l.inverseMassA = massA.inverseMass;
+  l.inverseMassB = massB.inverseMass;
+  l.effectiveInverseMass =
+      effectiveInverseMass(l.inverseMassA, l.inverseMassB, l.armA, l.jqA, l.armB, l.jqB);
+  l.armLengthA = armInertialA.norm();
+  l.armLengthB = armInertialB.norm();
+  return l;
 }
 
 struct ContactImpulse {
@@ -65,6 +106,11 @@ ContactImpulse resolveContact(BodyState& a, const MassProperties& massA, const M
 // The same with the moment arms r_A = c - R_A and r_B = c - R_B (inertial) given [24]: what
 // the collision service uses, as it forms the arms from positions relative to the bodies, so
 // bodies far from the inertial origin keep the digits of their arms.
+// One evaluation of a contact whose lever is formed: S [33] from the current velocities and,
+// if the pair approaches, G [36] applied to both [34]-[35].
+ContactImpulse resolveContactWithLever(BodyState& a, BodyState& b, const ContactLever& lever,
+                                       const Vec3& normal, double restitution);
+
 ContactImpulse resolveContactAtArms(BodyState& a, const MassProperties& massA, const Mat3& dcmA,
                                     BodyState& b, const MassProperties& massB, const Mat3& dcmB,
                                     const Vec3& armInertialA, const Vec3& armInertialB,

@@ -145,25 +145,23 @@ TEST(CollisionThreads, ContactsInBodyOrder) {
               std::pair(contacts[k].bodyA, contacts[k].bodyB));
 }
 
-// The sweeps skip a contact whose bodies got no impulse since it was last evaluated; the
-// plain loop of model.md section 3 evaluates every contact in every sweep. A crowded cluster
-// needs many sweeps, and both must give the same bits.
-TEST(CollisionThreads, SkippingUnchangedContactsMatchesThePlainSweeps) {
-  Random rng(5104);
-  const auto ball = makeChainShape(makeSingleSphere(0.1));
-  CollisionService service;
-  std::vector<BodyState> states;
-  for (int i = 0; i < 400; ++i) {
-    service.addBody(ball, testing::solidSphereMass(rng.uniform(0.5, 2.0), 0.1));
-    BodyState st;
-    st.positionInertial = rng.inBox(0.6);
-    st.velocityInertial = rng.inBall(3.0);
-    states.push_back(st);
-  }
+// The plain loop of model.md section 3, which evaluates every contact in every sweep in
+// (bodyA, bodyB) order, on the contacts the service found, against the service's resolution:
+// the same impulses in the same order and the same bits in every state.
+void expectThePlainSweeps(CollisionService& service, std::vector<BodyState> states,
+                          int minSweeps, double minIsolatedShare) {
   std::vector<BodyState> plain = states;
   const CollisionReport report = service.collide(states);
-  ASSERT_GT(report.sweeps, 3);
-  ASSERT_GT(report.impulses.size(), report.contacts.size());
+  ASSERT_GE(report.sweeps, minSweeps);
+  std::vector<int> degree(states.size(), 0);
+  for (const Contact& c : report.contacts) {
+    ++degree[c.bodyA];
+    ++degree[c.bodyB];
+  }
+  int isolated = 0;
+  for (const Contact& c : report.contacts) isolated += degree[c.bodyA] == 1 && degree[c.bodyB] == 1;
+  ASSERT_GE(isolated, minIsolatedShare * static_cast<double>(report.contacts.size()));
+  ASSERT_LT(isolated, static_cast<int>(report.contacts.size()));  // some clustered ones too
   std::vector<AppliedImpulse> applied;
   std::vector<Mat3> dcmA, dcmB;
   for (const Contact& c : report.contacts) {
@@ -189,11 +187,43 @@ TEST(CollisionThreads, SkippingUnchangedContactsMatchesThePlainSweeps) {
   EXPECT_EQ(report.sweeps, sweeps);
   ASSERT_EQ(report.impulses.size(), applied.size());
   for (std::size_t k = 0; k < applied.size(); ++k) {
-    EXPECT_EQ(report.impulses[k].contactIndex, applied[k].contactIndex);
-    EXPECT_EQ(report.impulses[k].sweep, applied[k].sweep);
+    EXPECT_EQ(report.impulses[k].contactIndex, applied[k].contactIndex) << k;
+    EXPECT_EQ(report.impulses[k].sweep, applied[k].sweep) << k;
     EXPECT_TRUE(sameBits(&report.impulses[k].impulse, &applied[k].impulse, sizeof(double)));
+    EXPECT_TRUE(sameBits(&report.impulses[k].approachSpeed, &applied[k].approachSpeed, sizeof(double)));
   }
   for (std::size_t i = 0; i < states.size(); ++i) ASSERT_TRUE(sameState(states[i], plain[i])) << i;
+}
+
+// The sweeps skip a contact whose bodies got no impulse since it was last evaluated, and the
+// isolated contacts (their bodies' only ones) are resolved apart, on the threads. A crowded
+// cluster needs many sweeps; a sparse scene is mostly isolated pairs with a few clusters.
+TEST(CollisionThreads, SkippingUnchangedContactsMatchesThePlainSweeps) {
+  Random rng(5104);
+  const auto ball = makeChainShape(makeSingleSphere(0.1));
+  CollisionService service;
+  std::vector<BodyState> states;
+  for (int i = 0; i < 400; ++i) {
+    service.addBody(ball, testing::solidSphereMass(rng.uniform(0.5, 2.0), 0.1));
+    BodyState st;
+    st.positionInertial = rng.inBox(0.6);
+    st.velocityInertial = rng.inBall(3.0);
+    states.push_back(st);
+  }
+  expectThePlainSweeps(service, states, 4, 0.0);
+}
+
+TEST(CollisionThreads, IsolatedContactsOnThreadsMatchThePlainSweeps) {
+  for (int threads : {1, 3}) {
+    const Scene scene = mixedScene(5105, 5000, 1);
+    CollisionSettings settings;
+    settings.threads = threads;
+    settings.minBodiesForThreads = 1;
+    settings.restitution = 0.4;
+    CollisionService service(settings);
+    for (std::size_t i = 0; i < scene.states.size(); ++i) service.addBody(scene.shapes[i], scene.masses[i]);
+    expectThePlainSweeps(service, scene.states, 2, 0.05);
+  }
 }
 
 TEST(ThreadPool, RunsEveryTaskOnceAndRethrowsTheLowestFailure) {

@@ -178,5 +178,38 @@ TEST(ChainContact, ApartGivesNothingTouchingExactlyCounts) {
   EXPECT_EQ(side->normal, Vec3::UnitZ());
 }
 
+// Two single spheres take chainContact's shortcut: the same bits as the all-pairs loop, over
+// random sizes, offsets (off-centre spheres on tilted axes included), touching at the last bit
+// and coincident centres (the fallback normal).
+TEST(ChainContact, SingleSpheresShortcutIsTheAllPairsLoopBitForBit) {
+  testing::Random random(515);
+  int touching = 0, coincident = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const double ra = random.uniform(1e-3, 1.0), rb = random.uniform(1e-3, 1.0);
+    const SphereChain a = makeSphereChain({{trial % 3 == 0 ? random.uniform(-1, 1) : 0.0, ra}});
+    const SphereChain b = makeSphereChain({{trial % 5 == 0 ? random.uniform(-1, 1) : 0.0, rb}});
+    const Vec3 originB = random.inBox(1e3);
+    Vec3 offset = random.inBall(1.2 * (ra + rb));
+    if (trial % 7 == 0) offset = offset.normalized() * (ra + rb);  // touching, to rounding
+    if (trial % 11 == 0) offset = Vec3::Zero();                     // concentric bodies
+    const ChainPlacement pa{&a, originB + offset, trial % 2 ? random.unitVector() : Vec3::UnitX()};
+    const ChainPlacement pb{&b, originB, trial % 3 ? random.unitVector() : Vec3::UnitX()};
+    const auto fast = chainContact(pa, pb);
+    const auto brute = chainContactAllPairs(pa, pb);
+    ASSERT_EQ(fast.has_value(), brute.has_value()) << trial;
+    if (!fast) continue;
+    ++touching;
+    coincident += offset.isZero(0.0) && a.x[0] == 0.0 && b.x[0] == 0.0;
+    EXPECT_EQ(fast->point, brute->point) << trial;
+    EXPECT_EQ(fast->pointFromB, brute->pointFromB) << trial;
+    EXPECT_EQ(fast->normal, brute->normal) << trial;
+    EXPECT_EQ(fast->depth, brute->depth) << trial;
+    EXPECT_EQ(fast->touchingPairs, 1) << trial;
+    EXPECT_TRUE(fast->normal.allFinite()) << trial;
+  }
+  EXPECT_GT(touching, 1000);
+  EXPECT_GT(coincident, 10);
+}
+
 }  // namespace
 }  // namespace scatter

@@ -1,0 +1,165 @@
+#include "core/pair_list.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+
+#include "core/thread_pool.h"
+
+namespace scatter {
+namespace {
+
+constexpr int kCheckBlock = 16384;  // bodies per task of the validity check
+constexpr std::size_t kAhead = 16;  // prefetch distance of the filter's gathers, in pairs
+
+template <class F>
+void forEach(ThreadPool* pool, int count, F&& fn) {
+  if (pool)
+    pool->parallelFor(count, fn);
+  else
+    for (int k = 0; k < count; ++k) fn(k);
+}
+
+}  // namespace
+
+bool PairList::holds(std::span<const Vec3> centers, std::span<const double> radii,
+                     ThreadPool* pool) const {
+  const int n = static_cast<int>(centers.size());
+  struct Spread {
+    double lo[3], hi[3];
+    bool ok = true;  // finite displacements, unchanged radii
+  };
+  const int blocks = (n + kCheckBlock - 1) / kCheckBlock;
+  std::vector<Spread> spreads(static_cast<std::size_t>(blocks));
+  forEach(pool, blocks, [&](int k) {
+    Spread s;
+    for (int axis = 0; axis < 3; ++axis) {
+      s.lo[axis] = std::numeric_limits<double>::infinity();
+      s.hi[axis] = -std::numeric_limits<double>::infinity();
+    }
+    const int end = std::min(n, (k + 1) * kCheckBlock);
+    bool ok = true;
+    for (int i = k * kCheckBlock; i < end; ++i) {
+      const Vec3 d = centers[i] - builtCenters_[i];
+      // d - d is 0 only for a finite d; != catches a changed (or NaN) radius.
+      ok &= (d.x() - d.x() == 0.0) & (d.y() - d.y() == 0.0) & (d.z() - d.z() == 0.0) &
+            (radii[i] == builtRadii_[i]);
+      for (int axis = 0; axis < 3; ++axis) {
+        s.lo[axis] = std::min(s.lo[axis], d[axis]);
+        s.hi[axis] = std::max(s.hi[axis], d[axis]);
+      }
+    }
+    s.ok = ok;
+    spreads[k] = s;
+  });
+  // min and max are exact, so any grouping of the blocks gives the same verdict.
+  double lo[3], hi[3];
+  for (int axis = 0; axis < 3; ++axis) {
+    lo[axis] = std::numeric_limits<double>::infinity();
+    hi[axis] = -std::numeric_limits<double>::infinity();
+  }
+  for (const Spread& s : spreads) {
+    if (!s.ok) return false;
+    for (int axis = 0; axis < 3; ++axis) {
+      lo[axis] = std::min(lo[axis], s.lo[axis]);
+      hi[axis] = std::max(hi[axis], s.hi[axis]);
+    }
+  }
+  // Every |c| now is within builtLargest_ + max |d|. The displacements, the separations of the
+  // box test and the grown radii are each rounded within an ulp of that scale: 16 of them
+  // cover every rounding the argument of the header meets.
+  double largest = builtLargest_;
+  for (int axis = 0; axis < 3; ++axis)
+    largest = std::max(largest, builtLargest_ + std::max(std::abs(lo[axis]), std::abs(hi[axis])));
+  const double allowance = 16.0 * std::numeric_limits<double>::epsilon() * largest;
+  for (int axis = 0; axis < 3; ++axis)
+    if (!(hi[axis] - lo[axis] + allowance <= skin_)) return false;
+  return true;
+}
+
+bool PairList::update(std::span<const Vec3> centers, std::span<const double> radii, double skin,
+                      ThreadPool* pool) {
+  assert(centers.size() == radii.size());
+  if (pool && pool->threadCount() < 2) pool = nullptr;
+  centers_ = centers;
+  radii_ = radii;
+  const bool sameBodies = builtCenters_.size() == centers.size();
+  if (reusable_ && sameBodies && skin == skin_ && holds(centers, radii, pool)) return false;
+  skin_ = skin > 0.0 && std::isfinite(skin) ? skin : 0.0;
+  rebuild(centers, radii, pool);
+  return true;
+}
+
+void PairList::rebuild(std::span<const Vec3> centers, std::span<const double> radii,
+                       ThreadPool* pool) {
+  ++rebuilds_;
+  const int n = static_cast<int>(centers.size());
+  builtCenters_.assign(centers.begin(), centers.end());
+  builtRadii_.assign(radii.begin(), radii.end());
+  grownRadii_.resize(static_cast<std::size_t>(n));
+  builtLargest_ = 0.0;  // of |c| and the grown radii, finite ones (else the list never holds)
+  for (int i = 0; i < n; ++i) {
+    grownRadii_[i] = radii[i] + 0.5 * skin_;
+    builtLargest_ = std::max({builtLargest_, centers[i].cwiseAbs().maxCoeff(), grownRadii_[i]});
+  }
+  reusable_ = skin_ > 0.0;
+
+  grid_.build(builtCenters_, grownRadii_, pool);
+  const int chunks = grid_.chunkCount();
+  if (static_cast<int>(gridChunks_.size()) < chunks) gridChunks_.resize(static_cast<std::size_t>(chunks));
+  forEach(pool, chunks, [&](int k) {
+    gridChunks_[k].clear();
+    grid_.chunkCandidates(k, gridChunks_[k]);
+  });
+
+  // Counting sort by a (O(N + pairs)), then each bucket by b: the (a, b) order without a
+  // comparison sort of all the pairs.
+  std::size_t total = 0;
+  for (int k = 0; k < chunks; ++k) total += gridChunks_[k].size();
+  pairs_.resize(total);
+  bucketStart_.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (int k = 0; k < chunks; ++k)
+    for (const BodyPair& p : gridChunks_[k]) ++bucketStart_[p.first + 1];
+  for (int a = 0; a < n; ++a) bucketStart_[a + 1] += bucketStart_[a];
+  for (int k = 0; k < chunks; ++k)
+    for (const BodyPair& p : gridChunks_[k]) pairs_[bucketStart_[p.first]++] = p;
+  int begin = 0;  // bucketStart_[a] is now the end of a's bucket
+  for (int a = 0; a < n; ++a) {
+    const int end = bucketStart_[a];
+    if (end - begin > 1)
+      std::sort(pairs_.begin() + begin, pairs_.begin() + end);
+    begin = end;
+  }
+}
+
+void PairList::chunkCandidates(int chunk, std::vector<BodyPair>& out) const {
+  assert(chunk >= 0 && chunk < chunkCount());
+  const std::size_t begin = static_cast<std::size_t>(chunk) * kListPairsPerChunk;
+  const std::size_t end = std::min(pairs_.size(), begin + kListPairsPerChunk);
+  const std::size_t used = out.size();
+  out.resize(used + (end - begin));
+  BodyPair* slot = out.data() + used;
+  for (std::size_t q = begin; q < end; ++q) {
+    if (q + kAhead < end) {  // a is near its predecessor's; b's sphere is anywhere
+      __builtin_prefetch(&centers_[pairs_[q + kAhead].second]);
+      __builtin_prefetch(&radii_[pairs_[q + kAhead].second]);
+    }
+    const auto [a, b] = pairs_[q];
+    *slot = pairs_[q];
+    slot += boxesOverlap(centers_[a], radii_[a], centers_[b], radii_[b]);
+  }
+  out.resize(static_cast<std::size_t>(slot - out.data()));
+}
+
+std::size_t PairList::scratchBytes() const {
+  std::size_t bytes = builtCenters_.capacity() * sizeof(Vec3) +
+                      (builtRadii_.capacity() + grownRadii_.capacity()) * sizeof(double) +
+                      pairs_.capacity() * sizeof(BodyPair) + grid_.scratchBytes() +
+                      gridChunks_.capacity() * sizeof(gridChunks_[0]) +
+                      bucketStart_.capacity() * sizeof(int);
+  for (const auto& c : gridChunks_) bytes += c.capacity() * sizeof(BodyPair);
+  return bytes;
+}
+
+}  // namespace scatter

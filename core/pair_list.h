@@ -1,0 +1,68 @@
+// The broadphase's candidate pairs kept from one step to the next (issue 5): a Verlet list, as
+// molecular-dynamics codes keep their neighbour lists and as Bullet keeps fat AABBs.
+//
+// The list holds every pair whose bounding spheres' boxes overlap once each radius is grown by
+// half a skin (found by GridBroadphase), sorted by (a, b). A step filters it with the grid's
+// own box test on the true spheres, so the candidates of a step are exactly the pairs
+// GridBroadphase would give for that step, in (a, b) order, whatever the list's history: only
+// the cost depends on when it was built.
+//
+// When the list still holds: with d_i = c_i(now) - c_i(at build), on every axis k
+//   max_i d_ik - min_i d_ik + (rounding allowance) <= skin.
+// Then one common shift D_k puts every |d_ik - D_k| within skin / 2, so no pair's separation
+// changed by more than the skin on any axis, which the grown radii cover. The cloud's common
+// drift costs nothing; its expansion, or bodies overtaking one another, spends the skin. A
+// step past it (or a body added, a radius changed, a non-finite centre) rebuilds the list.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/broadphase.h"
+
+namespace scatter {
+
+class ThreadPool;
+
+// Pairs of the list per chunk handed out by chunkCandidates (a chunk per task of a step).
+inline constexpr int kListPairsPerChunk = 2048;
+
+class PairList {
+ public:
+  // Makes the list hold for these spheres (ids 0..N-1), rebuilding it if it does not. `skin`:
+  // metres of relative motion a list may absorb; 0 rebuilds it every call. Returns true if it
+  // was rebuilt.
+  bool update(std::span<const Vec3> centers, std::span<const double> radii, double skin,
+              ThreadPool* pool = nullptr);
+
+  // After update(): chunk k's candidates, the pairs whose boxes overlap at these spheres
+  // (GridBroadphase's test, the spheres passed to update), appended to `out` in (a, b) order;
+  // chunk k's come before chunk k + 1's. Safe for different chunks from different threads.
+  int chunkCount() const { return static_cast<int>((pairs_.size() + kListPairsPerChunk - 1) / kListPairsPerChunk); }
+  void chunkCandidates(int chunk, std::vector<BodyPair>& out) const;
+
+  std::size_t listedPairs() const { return pairs_.size(); }
+  std::int64_t rebuilds() const { return rebuilds_; }
+  std::size_t scratchBytes() const;
+
+ private:
+  bool holds(std::span<const Vec3> centers, std::span<const double> radii, ThreadPool* pool) const;
+  void rebuild(std::span<const Vec3> centers, std::span<const double> radii, ThreadPool* pool);
+
+  double skin_ = 0.0;
+  double builtLargest_ = 0.0;
+  bool reusable_ = false;  // built with a positive skin
+  std::int64_t rebuilds_ = 0;
+  std::span<const Vec3> centers_;  // of the last update (the caller keeps them alive)
+  std::span<const double> radii_;
+  std::vector<Vec3> builtCenters_;
+  std::vector<double> builtRadii_;
+  std::vector<double> grownRadii_;
+  std::vector<BodyPair> pairs_;  // sorted by (a, b)
+  GridBroadphase grid_;
+  std::vector<std::vector<BodyPair>> gridChunks_;
+  std::vector<int> bucketStart_;
+};
+
+}  // namespace scatter

@@ -1,0 +1,191 @@
+// The broadphase's kept candidate list (core/pair_list.h): at every step its candidates are
+// exactly GridBroadphase's for that step, in (a, b) order, whatever the list's history; it is
+// kept while the bodies' relative motion stays within the skin (a common drift of any size
+// costs nothing) and rebuilt once it does not, or when a body is added, a radius changes or a
+// centre is not finite. Through the service, a kept list changes no contact.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "core/broadphase.h"
+#include "core/collision_service.h"
+#include "core/pair_list.h"
+#include "tests/core/test_bodies.h"
+
+namespace scatter {
+namespace {
+
+using testing::Random;
+
+struct Spheres {
+  std::vector<Vec3> centers;
+  std::vector<double> radii;
+};
+
+// n spheres of radius 0.04-0.06 m uniform in a cube sized for about one touching neighbour.
+Spheres randomSpheres(Random& rng, int n, const Vec3& offset = Vec3::Zero()) {
+  Spheres s;
+  const double side = std::cbrt(n * (4.0 / 3.0) * M_PI * 8.0 * 1.25e-4);
+  for (int i = 0; i < n; ++i) {
+    s.centers.push_back(offset + Vec3(rng.uniform(0, side), rng.uniform(0, side), rng.uniform(0, side)));
+    s.radii.push_back(rng.uniform(0.04, 0.06));
+  }
+  return s;
+}
+
+std::vector<BodyPair> listed(const PairList& list) {
+  std::vector<BodyPair> out;
+  for (int k = 0; k < list.chunkCount(); ++k) list.chunkCandidates(k, out);
+  return out;
+}
+
+// A random walk of 60 steps, each body moving up to `step` per axis, the whole cloud drifting
+// by `drift` per step: the list's candidates equal the grid's at every step.
+void expectTheGridAlongAWalk(double step, const Vec3& drift, double skin, int minRebuilds,
+                             int maxRebuilds) {
+  Random rng(7201);
+  Spheres s = randomSpheres(rng, 3000, Vec3(1e5, -3e4, 7.0));
+  PairList list;
+  GridBroadphase grid;
+  int rebuilt = 0;
+  std::size_t found = 0;
+  for (int t = 0; t < 60; ++t) {
+    rebuilt += list.update(s.centers, s.radii, skin);
+    const std::vector<BodyPair> expected = grid.pairs(s.centers, s.radii);
+    ASSERT_EQ(listed(list), expected) << "step " << t;
+    found += expected.size();
+    for (Vec3& c : s.centers) c += drift + rng.inBox(step);
+  }
+  EXPECT_GT(found, 60u * 1000u);
+  EXPECT_GE(rebuilt, minRebuilds);
+  EXPECT_LE(rebuilt, maxRebuilds);
+  EXPECT_EQ(list.rebuilds(), rebuilt);
+}
+
+TEST(PairList, CandidatesAreTheGridsAtEveryStepOfAWalk) {
+  // Slow relative motion: 2 mm a step against a 25 mm skin, a list lasts several steps.
+  expectTheGridAlongAWalk(0.002, Vec3::Zero(), 0.025, 3, 20);
+}
+
+TEST(PairList, ACommonDriftCostsNoRebuild) {
+  // 10 m a step of common motion, 0.1 mm of relative: one build for the whole walk.
+  expectTheGridAlongAWalk(1e-4, Vec3(10.0, -3.0, 0.5), 0.025, 1, 1);
+}
+
+TEST(PairList, FastMotionRebuildsEveryStepAndStaysExact) {
+  expectTheGridAlongAWalk(0.05, Vec3::Zero(), 0.025, 60, 60);
+}
+
+TEST(PairList, ZeroSkinRebuildsEveryCall) {
+  Random rng(7202);
+  const Spheres s = randomSpheres(rng, 500);
+  PairList list;
+  for (int t = 0; t < 3; ++t) EXPECT_TRUE(list.update(s.centers, s.radii, 0.0));
+}
+
+// One body moved by just over the skin relative to the rest is a rebuild; by just under, not.
+TEST(PairList, TheSkinIsTheBound) {
+  Random rng(7203);
+  Spheres s = randomSpheres(rng, 800);
+  const double skin = 0.02;
+  PairList list;
+  ASSERT_TRUE(list.update(s.centers, s.radii, skin));
+  Spheres under = s, over = s;
+  under.centers[17].y() += 0.999 * skin;
+  over.centers[17].y() += 1.001 * skin;
+  EXPECT_FALSE(list.update(under.centers, under.radii, skin));
+  EXPECT_TRUE(list.update(over.centers, over.radii, skin));
+  // Against the build of `over`, `s` is 1.001 skins back: a rebuild again.
+  EXPECT_TRUE(list.update(s.centers, s.radii, skin));
+}
+
+TEST(PairList, AddedBodyChangedRadiusOrNonFiniteCentreRebuilds) {
+  Random rng(7204);
+  Spheres s = randomSpheres(rng, 800);
+  const double skin = 0.02;
+  PairList list;
+  GridBroadphase grid;
+  ASSERT_TRUE(list.update(s.centers, s.radii, skin));
+  EXPECT_FALSE(list.update(s.centers, s.radii, skin));
+  Spheres grown = s;
+  grown.radii[5] *= 1.5;
+  EXPECT_TRUE(list.update(grown.centers, grown.radii, skin));
+  EXPECT_EQ(listed(list), grid.pairs(grown.centers, grown.radii));
+  Spheres more = s;
+  more.centers.push_back(s.centers[3]);
+  more.radii.push_back(0.05);
+  EXPECT_TRUE(list.update(more.centers, more.radii, skin));
+  EXPECT_EQ(listed(list), grid.pairs(more.centers, more.radii));
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    Spheres broken = s;
+    broken.centers[9].x() = bad;
+    EXPECT_TRUE(list.update(broken.centers, broken.radii, skin));
+    EXPECT_TRUE(list.update(broken.centers, broken.radii, skin));  // never kept
+    EXPECT_EQ(listed(list), grid.pairs(broken.centers, broken.radii));
+  }
+}
+
+// Through the service: a host loop of 40 steps of a mixed scene gives the same contacts,
+// impulses and states with the list kept (default skin) as rebuilt every step (skin 0).
+TEST(PairList, AKeptListChangesNothingTheServiceFinds) {
+  Random rng(7205);
+  const auto ball = makeChainShape(makeSingleSphere(0.05));
+  std::vector<ChainSphere> rodSpheres;
+  for (int k = -3; k <= 3; ++k) rodSpheres.push_back({0.02 * k, 0.02});
+  const auto rod = makeChainShape(makeSphereChain(rodSpheres));
+  CollisionSettings kept, rebuilt;
+  rebuilt.pairListSkin = 0.0;
+  CollisionService a(kept), b(rebuilt);
+  std::vector<BodyState> states;
+  const int n = 2000;
+  const double side = std::cbrt(n * 33.5 * 1.25e-4);
+  for (int i = 0; i < n; ++i) {
+    const bool isBall = i % 3 != 0;
+    const MassProperties mass = testing::solidSphereMass(rng.uniform(0.5, 2.0), 0.05);
+    a.addBody(isBall ? ball : rod, mass);
+    b.addBody(isBall ? ball : rod, mass);
+    BodyState st;
+    st.positionInertial = Vec3(rng.uniform(0, side), rng.uniform(0, side), rng.uniform(0, side));
+    st.orientation = rng.rotation();
+    st.velocityInertial = rng.inBall(1.0);
+    st.omegaBody = rng.inBall(5.0);
+    states.push_back(st);
+  }
+  std::vector<BodyState> sa = states, sb = states;
+  std::size_t contacts = 0;
+  for (int t = 0; t < 40; ++t) {
+    const CollisionReport ra = a.collide(sa);
+    const CollisionReport rb = b.collide(sb);
+    ASSERT_EQ(ra.contacts.size(), rb.contacts.size()) << t;
+    for (std::size_t k = 0; k < ra.contacts.size(); ++k) {
+      EXPECT_EQ(ra.contacts[k].bodyA, rb.contacts[k].bodyA);
+      EXPECT_EQ(ra.contacts[k].bodyB, rb.contacts[k].bodyB);
+      EXPECT_EQ(ra.contacts[k].normalInertial, rb.contacts[k].normalInertial);
+    }
+    EXPECT_EQ(ra.impulses.size(), rb.impulses.size());
+    EXPECT_EQ(ra.counters.broadphase.pairsPassed, rb.counters.broadphase.pairsPassed);
+    contacts += ra.contacts.size();
+    for (int i = 0; i < n; ++i) {
+      ASSERT_EQ(sa[i].velocityInertial, sb[i].velocityInertial) << t << " " << i;
+      ASSERT_EQ(sa[i].omegaBody, sb[i].omegaBody);
+      for (std::vector<BodyState>* s : {&sa, &sb}) {
+        (*s)[i].positionInertial += 0.004 * (*s)[i].velocityInertial;  // 4 ms steps
+        (*s)[i].orientation = Quat((*s)[i].orientation * Quat(Eigen::AngleAxisd(0.004 * (*s)[i].omegaBody.norm(), (*s)[i].omegaBody.normalized())));
+      }
+    }
+  }
+  EXPECT_GT(contacts, 40u * 100u);
+}
+
+TEST(PairList, BadSkinIsRejected) {
+  CollisionSettings s;
+  s.pairListSkin = -0.1;
+  EXPECT_THROW(CollisionService{s}, std::invalid_argument);
+  s.pairListSkin = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(CollisionService{s}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace scatter
