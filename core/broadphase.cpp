@@ -180,7 +180,6 @@ void GridBroadphase::build(std::span<const Vec3> centers, std::span<const double
     }
     dense_ = total <= limit;
     cellOf_.resize(static_cast<std::size_t>(n));
-    sorted_.resize(static_cast<std::size_t>(normalCount));
     sortedId_.resize(static_cast<std::size_t>(normalCount));
     sortedCell_.resize(static_cast<std::size_t>(normalCount));
     if (dense_) {
@@ -312,16 +311,6 @@ double GridBroadphase::buildDense(ThreadPool* pool) {
         p = last;
       }
     });
-  forBlocks(pool, normalCount, kScanBlock, [&](int begin, int end, int) {
-    for (int p = begin; p < end; ++p) {
-      if (p + kAhead < end) {
-        __builtin_prefetch(&centers_[sortedId_[p + kAhead]]);
-        __builtin_prefetch(&radii_[sortedId_[p + kAhead]]);
-      }
-      const int i = sortedId_[p];
-      sorted_[p] = {centers_[i].x(), centers_[i].y(), centers_[i].z(), radii_[i]};
-    }
-  });
   return crowding;
 }
 
@@ -357,7 +346,6 @@ void GridBroadphase::buildHashed() {
     Cell& c = table_[cellOf_[i]];
     const int p = c.first + c.count++;
     sortedId_[p] = i;
-    sorted_[p] = {centers_[i].x(), centers_[i].y(), centers_[i].z(), radii_[i]};
     sortedCell_[p] = cellOf_[i];
   }
 }
@@ -368,11 +356,11 @@ void GridBroadphase::buildHashed() {
 BodyPair* GridBroadphase::scanRange(int p, int last, const SortedSphere& sa, int a,
                                     BodyPair* slot) const {
   for (; p < last; ++p) {
-    const SortedSphere& sb = sorted_[p];
-    const double reach = (sa.r + sb.r) * (1.0 + kBoxSlack);
-    const bool overlap = (std::abs(sa.x - sb.x) <= reach) & (std::abs(sa.y - sb.y) <= reach) &
-                         (std::abs(sa.z - sb.z) <= reach);
     const int b = sortedId_[p];
+    const Vec3& cb = centers_[b];
+    const double reach = (sa.r + radii_[b]) * (1.0 + kBoxSlack);
+    const bool overlap = (std::abs(sa.x - cb.x()) <= reach) & (std::abs(sa.y - cb.y()) <= reach) &
+                         (std::abs(sa.z - cb.z()) <= reach);
     *slot = a < b ? BodyPair{a, b} : BodyPair{b, a};
     slot += overlap;
   }
@@ -392,7 +380,7 @@ void GridBroadphase::chunkCandidates(int chunk, std::vector<BodyPair>& out) cons
     return;
   }
   const int begin = chunk * kBodiesPerChunk;
-  const int end = std::min(static_cast<int>(sorted_.size()), begin + kBodiesPerChunk);
+  const int end = std::min(static_cast<int>(sortedId_.size()), begin + kBodiesPerChunk);
   const std::int64_t row = dims_[0], layer = dims_[0] * dims_[1];
   // `out` is grown ahead in large steps and cut back to `used` at the end, so a body's runs
   // are written through a pointer without a size check each.
@@ -402,8 +390,9 @@ void GridBroadphase::chunkCandidates(int chunk, std::vector<BodyPair>& out) cons
     return out.data() + used;
   };
   for (int p = begin; p < end; ++p) {
-    const SortedSphere sa = sorted_[p];
     const int a = sortedId_[p];
+    if (p + kAhead < end) __builtin_prefetch(&centers_[sortedId_[p + kAhead]]);
+    const SortedSphere sa{centers_[a].x(), centers_[a].y(), centers_[a].z(), radii_[a]};
     const int c = sortedCell_[p];
     if (dense_) {
       // The forward half of the neighbourhood as 5 contiguous runs: the rest of a's own cell
@@ -482,7 +471,7 @@ std::vector<BodyPair> GridBroadphase::pairs(std::span<const Vec3> centers,
 std::size_t GridBroadphase::scratchBytes() const {
   return table_.capacity() * sizeof(Cell) + cellStart_.capacity() * sizeof(int) +
          cellOf_.capacity() * sizeof(int) + large_.capacity() * sizeof(int) +
-         sorted_.capacity() * sizeof(SortedSphere) + sortedId_.capacity() * sizeof(int) +
+         sortedId_.capacity() * sizeof(int) +
          sortedCell_.capacity() * sizeof(int) + scratchRadii_.capacity() * sizeof(double) +
          found_.capacity() * sizeof(BodyPair) + bucketStart_.capacity() * sizeof(int);
 }

@@ -109,7 +109,7 @@ class GridBroadphase {
     int first;  // start in the sorted arrays once counted; -1: empty slot
     int count;
   };
-  struct SortedSphere {
+  struct SortedSphere {  // one body's sphere, as the scan reads it
     double x, y, z, r;
   };
   int findCell(std::int64_t x, std::int64_t y, std::int64_t z) const;
@@ -131,7 +131,6 @@ class GridBroadphase {
   std::vector<int> cellStart_;    // dense: sorted range of cell c: [start[c], start[c+1])
   std::vector<int> cellOf_;       // per body: its cell (dense index or table_ slot), -1 if large
   std::vector<int> large_;        // ids of the large bodies, increasing
-  std::vector<SortedSphere> sorted_;  // the normal bodies' spheres in cell order
   std::vector<int> sortedId_;     // their ids (increasing within a cell)
   std::vector<int> sortedCell_;   // their cells
   std::vector<double> scratchRadii_;

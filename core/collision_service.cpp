@@ -241,27 +241,33 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
     chunk.levers.clear();
     HierarchyCounters& counters = chunk.counters;
     counters = {};
+    // The pair list's pairs, filtered here by the grid's box test (PairList::chunkCandidates
+    // without the copy), or every pair of the chunk's rows.
+    std::span<const BodyPair> pairs;
     if (on.broadphase) {
-      s.pairList.chunkCandidates(k, chunk.candidates);
+      pairs = s.pairList.chunkPairs(k);
     } else {
       const int end = std::min(n, (k + 1) * kAllPairsRows);
       for (int i = k * kAllPairsRows; i < end; ++i)
         for (int j = i + 1; j < n; ++j) chunk.candidates.emplace_back(i, j);
+      pairs = chunk.candidates;
     }
-    counters.broadphase.pairsPassed = chunk.candidates.size();
-    const std::size_t candidateCount = chunk.candidates.size();
-    for (std::size_t c = 0; c < candidateCount; ++c) {
+    const std::size_t pairCount = pairs.size();
+    for (std::size_t c = 0; c < pairCount; ++c) {
       // bodyA runs in order, bodyB is anywhere in memory: the centres and states of a pair a
       // few ahead are fetched while this one is tested (a cache miss each otherwise).
-      if (c + kPrefetchAhead < candidateCount) {
-        const auto [pi, pj] = chunk.candidates[c + kPrefetchAhead];
+      if (c + kPrefetchAhead < pairCount) {
+        const auto [pi, pj] = pairs[c + kPrefetchAhead];
         __builtin_prefetch(&s.centers[pj]);
         __builtin_prefetch(&states[pi]);
         __builtin_prefetch(reinterpret_cast<const char*>(&states[pi]) + 64);
         __builtin_prefetch(&states[pj]);
         __builtin_prefetch(reinterpret_cast<const char*>(&states[pj]) + 64);
       }
-      const auto [i, j] = chunk.candidates[c];
+      const auto [i, j] = pairs[c];
+      if (on.broadphase && !boxesOverlap(s.centers[i], s.radii[i], s.centers[j], s.radii[j]))
+        continue;
+      ++counters.broadphase.pairsPassed;
       if (on.relativeDistanceTest) {
         ++counters.relativeDistance.pairsIn;
         if (!relativeDistanceTest(s.centers[i], s.radii[i], s.centers[j], s.radii[j])) continue;

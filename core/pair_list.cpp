@@ -41,10 +41,11 @@ bool PairList::holds(std::span<const Vec3> centers, std::span<const double> radi
     const int end = std::min(n, (k + 1) * kCheckBlock);
     bool ok = true;
     for (int i = k * kCheckBlock; i < end; ++i) {
-      const Vec3 d = centers[i] - builtCenters_[i];
-      // d - d is 0 only for a finite d; != catches a changed (or NaN) radius.
+      const Vec3 d = centers[i] - (anchor_ + builtOffsets_[i].cast<double>());
+      // d - d is 0 only for a finite d; the grown radius, formed again, catches a changed (or
+      // NaN) radius.
       ok &= (d.x() - d.x() == 0.0) & (d.y() - d.y() == 0.0) & (d.z() - d.z() == 0.0) &
-            (radii[i] == builtRadii_[i]);
+            (radii[i] + 0.5 * skin_ == grownRadii_[i]);
       for (int axis = 0; axis < 3; ++axis) {
         s.lo[axis] = std::min(s.lo[axis], d[axis]);
         s.hi[axis] = std::max(s.hi[axis], d[axis]);
@@ -68,11 +69,13 @@ bool PairList::holds(std::span<const Vec3> centers, std::span<const double> radi
   }
   // Every |c| now is within builtLargest_ + max |d|. The displacements, the separations of the
   // box test and the grown radii are each rounded within an ulp of that scale: 16 of them
-  // cover every rounding the argument of the header meets.
+  // cover every rounding the argument of the header meets. Each stored offset is off by at
+  // most offsetRounding_, which can widen the spread by twice that.
   double largest = builtLargest_;
   for (int axis = 0; axis < 3; ++axis)
     largest = std::max(largest, builtLargest_ + std::max(std::abs(lo[axis]), std::abs(hi[axis])));
-  const double allowance = 16.0 * std::numeric_limits<double>::epsilon() * largest;
+  const double allowance =
+      16.0 * std::numeric_limits<double>::epsilon() * largest + 2.0 * offsetRounding_;
   for (int axis = 0; axis < 3; ++axis)
     if (!(hi[axis] - lo[axis] + allowance <= skin_)) return false;
   return true;
@@ -84,7 +87,7 @@ bool PairList::update(std::span<const Vec3> centers, std::span<const double> rad
   if (pool && pool->threadCount() < 2) pool = nullptr;
   centers_ = centers;
   radii_ = radii;
-  const bool sameBodies = builtCenters_.size() == centers.size();
+  const bool sameBodies = builtOffsets_.size() == centers.size();
   if (reusable_ && sameBodies && skin == skin_ && holds(centers, radii, pool)) return false;
   skin_ = skin > 0.0 && std::isfinite(skin) ? skin : 0.0;
   rebuild(centers, radii, pool);
@@ -95,8 +98,22 @@ void PairList::rebuild(std::span<const Vec3> centers, std::span<const double> ra
                        ThreadPool* pool) {
   ++rebuilds_;
   const int n = static_cast<int>(centers.size());
-  builtCenters_.assign(centers.begin(), centers.end());
-  builtRadii_.assign(radii.begin(), radii.end());
+  // The build's centres, kept as single-precision offsets from one of them (12 bytes a body
+  // instead of 24): holds() allows for their rounding, 2^-24 of the largest offset.
+  anchor_ = Vec3::Zero();
+  for (const Vec3& c : centers)
+    if (c.allFinite()) {
+      anchor_ = c;
+      break;
+    }
+  builtOffsets_.resize(static_cast<std::size_t>(n));
+  double largestOffset = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const Vec3 offset = centers[i] - anchor_;
+    builtOffsets_[i] = offset.cast<float>();
+    largestOffset = std::max(largestOffset, offset.cwiseAbs().maxCoeff());
+  }
+  offsetRounding_ = 0x1p-24 * largestOffset;
   grownRadii_.resize(static_cast<std::size_t>(n));
   builtLargest_ = 0.0;  // of |c| and the grown radii, finite ones (else the list never holds)
   for (int i = 0; i < n; ++i) {
@@ -105,7 +122,7 @@ void PairList::rebuild(std::span<const Vec3> centers, std::span<const double> ra
   }
   reusable_ = skin_ > 0.0;
 
-  grid_.build(builtCenters_, grownRadii_, pool);
+  grid_.build(centers, grownRadii_, pool);
   const int chunks = grid_.chunkCount();
   if (static_cast<int>(gridChunks_.size()) < chunks) gridChunks_.resize(static_cast<std::size_t>(chunks));
   forEach(pool, chunks, [&](int k) {
@@ -133,28 +150,33 @@ void PairList::rebuild(std::span<const Vec3> centers, std::span<const double> ra
   }
 }
 
-void PairList::chunkCandidates(int chunk, std::vector<BodyPair>& out) const {
+std::span<const BodyPair> PairList::chunkPairs(int chunk) const {
   assert(chunk >= 0 && chunk < chunkCount());
   const std::size_t begin = static_cast<std::size_t>(chunk) * kListPairsPerChunk;
   const std::size_t end = std::min(pairs_.size(), begin + kListPairsPerChunk);
+  return std::span<const BodyPair>(pairs_).subspan(begin, end - begin);
+}
+
+void PairList::chunkCandidates(int chunk, std::vector<BodyPair>& out) const {
+  const std::span<const BodyPair> listed = chunkPairs(chunk);
   const std::size_t used = out.size();
-  out.resize(used + (end - begin));
+  out.resize(used + listed.size());
   BodyPair* slot = out.data() + used;
-  for (std::size_t q = begin; q < end; ++q) {
-    if (q + kAhead < end) {  // a is near its predecessor's; b's sphere is anywhere
-      __builtin_prefetch(&centers_[pairs_[q + kAhead].second]);
-      __builtin_prefetch(&radii_[pairs_[q + kAhead].second]);
+  for (std::size_t q = 0; q < listed.size(); ++q) {
+    if (q + kAhead < listed.size()) {  // a is near its predecessor's; b's sphere is anywhere
+      __builtin_prefetch(&centers_[listed[q + kAhead].second]);
+      __builtin_prefetch(&radii_[listed[q + kAhead].second]);
     }
-    const auto [a, b] = pairs_[q];
-    *slot = pairs_[q];
+    const auto [a, b] = listed[q];
+    *slot = listed[q];
     slot += boxesOverlap(centers_[a], radii_[a], centers_[b], radii_[b]);
   }
   out.resize(static_cast<std::size_t>(slot - out.data()));
 }
 
 std::size_t PairList::scratchBytes() const {
-  std::size_t bytes = builtCenters_.capacity() * sizeof(Vec3) +
-                      (builtRadii_.capacity() + grownRadii_.capacity()) * sizeof(double) +
+  std::size_t bytes = builtOffsets_.capacity() * sizeof(Eigen::Vector3f) +
+                      grownRadii_.capacity() * sizeof(double) +
                       pairs_.capacity() * sizeof(BodyPair) + grid_.scratchBytes() +
                       gridChunks_.capacity() * sizeof(gridChunks_[0]) +
                       bucketStart_.capacity() * sizeof(int);

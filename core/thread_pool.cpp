@@ -1,8 +1,34 @@
 #include "core/thread_pool.h"
 
 #include <algorithm>
+#include <chrono>
 
 namespace scatter {
+
+namespace {
+
+// How long a worker (and the caller, for its job's end) spins before blocking.
+constexpr auto kSpin = std::chrono::microseconds(200);
+
+inline void relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+
+template <class Ready>
+bool spinUntil(Ready ready) {
+  const auto end = std::chrono::steady_clock::now() + kSpin;
+  for (int i = 0;; ++i) {
+    if (ready()) return true;
+    relax();
+    if ((i & 63) == 63 && std::chrono::steady_clock::now() > end) return ready();
+  }
+}
+
+}  // namespace
 
 ThreadPool::ThreadPool(int threads) {
   const int workers = std::max(threads, 1) - 1;
@@ -14,6 +40,7 @@ ThreadPool::~ThreadPool() {
   {
     std::lock_guard lock(mutex_);
     stopping_ = true;
+    generation_.fetch_add(1, std::memory_order_release);
   }
   wake_.notify_all();
   for (std::thread& t : workers_) t.join();
@@ -22,30 +49,30 @@ ThreadPool::~ThreadPool() {
 void ThreadPool::workerLoop() {
   std::uint64_t seen = 0;
   for (;;) {
+    spinUntil([&] { return generation_.load(std::memory_order_acquire) != seen; });
     {
       std::unique_lock lock(mutex_);
-      wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
+      if (generation_.load(std::memory_order_relaxed) == seen && !stopping_) {
+        ++sleepers_;
+        wake_.wait(lock, [&] { return stopping_ || generation_.load(std::memory_order_relaxed) != seen; });
+        --sleepers_;
+      }
       if (stopping_) return;
-      seen = generation_;
+      seen = generation_.load(std::memory_order_relaxed);
+      ++inside_;  // the job's fields stay as they are until this worker leaves
     }
     runTasks();
     {
       std::lock_guard lock(mutex_);
-      if (--busyWorkers_ == 0) done_.notify_one();
+      --inside_;
     }
   }
 }
 
 void ThreadPool::runTasks() {
   for (;;) {
-    int k;
-    {
-      // The tasks are coarse (thousands of bodies each), so a lock per task costs nothing
-      // measurable and keeps the hand-out simple.
-      std::lock_guard lock(mutex_);
-      if (next_ >= count_) return;
-      k = next_++;
-    }
+    const int k = next_.fetch_add(1, std::memory_order_relaxed);
+    if (k >= count_) return;
     try {
       (*task_)(k);
     } catch (...) {
@@ -54,6 +81,10 @@ void ThreadPool::runTasks() {
         failedAt_ = k;
         failure_ = std::current_exception();
       }
+    }
+    if (completed_.fetch_add(1, std::memory_order_acq_rel) + 1 == count_) {
+      std::lock_guard lock(mutex_);  // the caller may be waiting on done_
+      done_.notify_one();
     }
   }
 }
@@ -64,26 +95,41 @@ void ThreadPool::parallelFor(int count, const std::function<void(int)>& task) {
     for (int k = 0; k < count; ++k) task(k);
     return;
   }
-  {
-    std::lock_guard lock(mutex_);
-    task_ = &task;
-    count_ = count;
-    next_ = 0;
-    failedAt_ = -1;
-    failure_ = nullptr;
-    busyWorkers_ = static_cast<int>(workers_.size());
-    ++generation_;
+  // A worker still leaving the last job (it found no task left) must be out before the job's
+  // fields change.
+  std::unique_lock lock(mutex_);
+  while (inside_ > 0) {
+    lock.unlock();
+    relax();
+    lock.lock();
   }
-  wake_.notify_all();
+  task_ = &task;
+  count_ = count;
+  next_.store(0, std::memory_order_relaxed);
+  completed_.store(0, std::memory_order_relaxed);
+  failedAt_ = -1;
+  failure_ = nullptr;
+  generation_.fetch_add(1, std::memory_order_release);
+  const bool anySleeping = sleepers_ > 0;
+  lock.unlock();
+  if (anySleeping) wake_.notify_all();
   runTasks();
-  std::exception_ptr failure;
-  {
-    std::unique_lock lock(mutex_);
-    done_.wait(lock, [&] { return busyWorkers_ == 0; });
-    task_ = nullptr;
-    failure = failure_;
-    failure_ = nullptr;
+  // Every task has returned once completed_ == count (the workers that joined may still be
+  // on their way out; the next parallelFor waits for them).
+  const auto allDone = [&] { return completed_.load(std::memory_order_acquire) == count; };
+  lock.lock();
+  if (!allDone()) {
+    lock.unlock();
+    if (!spinUntil(allDone)) {
+      lock.lock();
+      done_.wait(lock, allDone);
+      lock.unlock();
+    }
+    lock.lock();
   }
+  std::exception_ptr failure = failure_;
+  failure_ = nullptr;
+  lock.unlock();
   if (failure) std::rethrow_exception(failure);
 }
 

@@ -12,6 +12,7 @@
 // and workers that sleep on a condition variable between steps instead of spinning.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
@@ -40,14 +41,19 @@ class ThreadPool {
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_, done_;
-  std::uint64_t generation_ = 0;  // bumped for every parallelFor
-  bool stopping_ = false;
-  int busyWorkers_ = 0;
-  // The current job (valid while busyWorkers_ > 0 or the caller runs it).
+  // Bumped (under mutex_) for every parallelFor. A worker that finished a job watches it for
+  // a while before it sleeps on wake_: a step's parallel passes come a fraction of a
+  // millisecond apart, and a sleeping worker costs 25-180 us to wake on the VM (measured).
+  std::atomic<std::uint64_t> generation_{0};
+  bool stopping_ = false;       // under mutex_
+  int sleepers_ = 0;            // workers waiting on wake_, under mutex_
+  int inside_ = 0;              // workers between joining a job and leaving it, under mutex_
+  // The current job, written under mutex_ while inside_ == 0 (no worker reads it then).
   const std::function<void(int)>* task_ = nullptr;
   int count_ = 0;
-  int next_ = 0;  // next k to hand out (under mutex_ in batches: see runTasks)
-  int failedAt_ = -1;
+  std::atomic<int> next_{0};       // next k to hand out
+  std::atomic<int> completed_{0};  // tasks returned (or thrown)
+  int failedAt_ = -1;              // under mutex_
   std::exception_ptr failure_;
 };
 
