@@ -1,6 +1,8 @@
 #include "core/collision_service.h"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -52,22 +54,32 @@ struct CollisionService::Scratch {
     // collide(): the isolated contacts' impulses, and the indices of the other contacts.
     std::vector<AppliedImpulse> impulses;
     std::vector<int> clustered;
+    std::vector<std::vector<int>> byGroup;  // the clustered ones by group
     int sweeps = 0;
     bool limitReached = false;
   };
   std::vector<Chunk> chunks;
   int chunksUsed = 0;  // by the last findContacts; their levers in order are the contacts'
-  std::vector<const ContactLever*> leverOf;  // per clustered contact, during the sweeps
-  std::vector<int> contactsBefore;           // per chunk, during collide()
-  std::vector<int> clustered;                // contact indices, during collide()
-  std::vector<int> sweepStart;
-  std::vector<AppliedImpulse> clusteredImpulses, isolatedImpulses;
+  std::vector<int> contactsBefore;  // per chunk, during collide()
+  std::vector<std::size_t> contactOffset;  // per chunk, for the join of findContacts
+  struct Group {  // a group of islands of clustered contacts, during collide()
+    std::vector<int> contacts;  // indices, increasing
+    std::vector<const ContactLever*> levers;
+    std::vector<int> evaluatedAt;
+    std::vector<AppliedImpulse> impulses;
+    int sweeps = 0;
+    bool limitReached = false;
+  };
+  std::vector<Group> groups;
+  std::vector<int> parent, sortStart;
+  std::vector<AppliedImpulse> sortedImpulses;
   std::vector<int> changedAt;        // per body, during the impulse sweeps
   std::vector<int> evaluatedAt;      // per contact, during the impulse sweeps
 
-  ThreadPool* poolFor(int threads) {
+  ThreadPool* poolFor(int threads, int spinMicroseconds) {
     if (threads <= 1) return nullptr;
-    if (!pool || pool->threadCount() != threads) pool = std::make_unique<ThreadPool>(threads);
+    if (!pool || pool->threadCount() != threads)
+      pool = std::make_unique<ThreadPool>(threads, std::chrono::microseconds(spinMicroseconds));
     return pool.get();
   }
 };
@@ -87,6 +99,8 @@ CollisionService::CollisionService(CollisionSettings settings) : settings_(setti
   if (!(settings_.restitution >= 0.0 && settings_.restitution <= 1.0))
     throw std::invalid_argument("restitution must be in [0, 1]");
   if (settings_.maxSweeps < 1) throw std::invalid_argument("maxSweeps must be at least 1");
+  if (settings_.workerSpinMicroseconds < 0)
+    throw std::invalid_argument("workerSpinMicroseconds must be >= 0");
   if (!(settings_.pairListSkin >= 0.0 && std::isfinite(settings_.pairListSkin)))
     throw std::invalid_argument("pairListSkin must be finite and >= 0");
   setThreads(settings_.threads);
@@ -159,17 +173,21 @@ ServiceMemory CollisionService::memory() const {
                     s.pairList.scratchBytes() + s.chunks.capacity() * sizeof(Scratch::Chunk) +
                     s.changedAt.capacity() * sizeof(int) +
                     s.evaluatedAt.capacity() * sizeof(int) +
-                    s.leverOf.capacity() * sizeof(const ContactLever*) +
-                    (s.contactsBefore.capacity() + s.clustered.capacity() +
-                     s.sweepStart.capacity()) * sizeof(int) +
-                    (s.clusteredImpulses.capacity() + s.isolatedImpulses.capacity()) *
-                        sizeof(AppliedImpulse);
+                    (s.contactsBefore.capacity() + s.parent.capacity() + s.sortStart.capacity()) * sizeof(int) +
+                    s.sortedImpulses.capacity() * sizeof(AppliedImpulse) +
+                    s.groups.capacity() * sizeof(Scratch::Group);
+    for (const Scratch::Group& g : s.groups)
+      m.stepScratch += (g.contacts.capacity() + g.evaluatedAt.capacity()) * sizeof(int) +
+                       g.levers.capacity() * sizeof(const ContactLever*) +
+                       g.impulses.capacity() * sizeof(AppliedImpulse);
     for (const Scratch::Chunk& c : s.chunks)
       m.stepScratch += c.candidates.capacity() * sizeof(BodyPair) +
                        c.contacts.capacity() * sizeof(Contact) +
                        c.levers.capacity() * sizeof(ContactLever) +
                        c.impulses.capacity() * sizeof(AppliedImpulse) +
                        c.clustered.capacity() * sizeof(int);
+    for (const Scratch::Chunk& c : s.chunks)
+      for (const auto& g : c.byGroup) m.stepScratch += g.capacity() * sizeof(int);
   }
   return m;
 }
@@ -188,7 +206,7 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
   const HierarchySwitches& on = settings_.switches;
   Scratch& s = scratch();
   ThreadPool* pool =
-      n >= settings_.minBodiesForThreads ? s.poolFor(resolvedThreadCount(settings_.threads)) : nullptr;
+      n >= settings_.minBodiesForThreads ? s.poolFor(resolvedThreadCount(settings_.threads), settings_.workerSpinMicroseconds) : nullptr;
   s.activePool = pool;
   const auto parallel = [&](int count, const std::function<void(int)>& task) {
     if (pool)
@@ -329,10 +347,13 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
     contactCount += s.chunks[k].contacts.size();
   }
   counters.broadphase.pairsIn = static_cast<std::uint64_t>(n) * (n > 0 ? n - 1 : 0) / 2;
-  std::vector<Contact> contacts;
-  contacts.reserve(contactCount);
-  for (int k = 0; k < chunkCount; ++k)
-    contacts.insert(contacts.end(), s.chunks[k].contacts.begin(), s.chunks[k].contacts.end());
+  std::vector<Contact> contacts(contactCount);
+  std::vector<std::size_t>& offset = s.contactOffset;
+  offset.assign(static_cast<std::size_t>(chunkCount) + 1, 0);
+  for (int k = 0; k < chunkCount; ++k) offset[k + 1] = offset[k] + s.chunks[k].contacts.size();
+  parallel(chunkCount, [&](int k) {
+    std::copy(s.chunks[k].contacts.begin(), s.chunks[k].contacts.end(), contacts.begin() + offset[k]);
+  });
   s.chunksUsed = chunkCount;
   if (countersOut) *countersOut = counters;
   return contacts;
@@ -416,92 +437,162 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   else
     for (int k = 0; k < chunkCount; ++k) isolatedChunk(k);
 
-  // The clustered contacts. A contact whose two bodies got no impulse since it was last found
-  // not approaching would find the same S (the same bits: nothing it reads has changed), so a
-  // sweep after the first skips it; only contacts next to an impulse are looked at again.
-  // Stamps: changedAt[body] = the clock at the body's last impulse, evaluatedAt[q] = the clock
-  // when clustered contact q was last evaluated.
-  std::vector<int>& clustered = s.clustered;
-  std::vector<const ContactLever*>& levers = s.leverOf;
-  clustered.clear();
-  levers.clear();
-  for (int k = 0; k < chunkCount; ++k)
-    for (int index : s.chunks[k].clustered) {
-      clustered.push_back(index);
-      levers.push_back(&s.chunks[k].levers[index - contactsBefore[k]]);
-    }
-  std::vector<int>& changedAt = degree;
-  for (int index : clustered) {
-    changedAt[report.contacts[index].bodyA] = 0;
-    changedAt[report.contacts[index].bodyB] = 0;
-  }
-  s.evaluatedAt.assign(clustered.size(), 0);
-  std::vector<AppliedImpulse>& clusteredImpulses = s.clusteredImpulses;
-  clusteredImpulses.clear();
-  int clock = 1;
-  constexpr int kClockLimit = 0x7fffff00;  // past it (10^9 impulses), every contact every sweep
-  int sweeps = 0;
-  bool limitReached = false;
-  for (int sweep = 0; sweep < maxSweeps; ++sweep) {
-    bool anyApplied = false;
-    for (std::size_t q = 0; q < clustered.size(); ++q) {
-      const Contact& c = report.contacts[clustered[q]];
-      if (sweep == 0 && q + kPrefetchAhead < clustered.size()) {
-        const Contact& ahead = report.contacts[clustered[q + kPrefetchAhead]];
-        for (const BodyState* st : {&states[ahead.bodyA], &states[ahead.bodyB]}) {
-          __builtin_prefetch(st, 1);
-          __builtin_prefetch(reinterpret_cast<const char*>(st) + 64, 1);
+  // The clustered contacts, grouped by island (the connected sets of the contact graph): the
+  // islands share no body, so each one's sweeps are those of the whole loop restricted to it,
+  // and different islands run on different threads. Islands are dealt to `groups` groups by
+  // their smallest body id (a function of the contacts alone); each group runs the sweeps over
+  // its contacts in contact order. The islands come from a union-find over the bodies run on
+  // the threads (link by index with compare-and-swap: the root of a set is always its
+  // smallest id, whichever thread linked what).
+  ThreadPool* pool = s.activePool;
+  const int groups = pool ? 8 * pool->threadCount() : 1;
+  std::vector<int>& parent = s.parent;
+  if (static_cast<int>(s.groups.size()) < groups) s.groups.resize(static_cast<std::size_t>(groups));
+  const auto forChunks = [&](const std::function<void(int)>& task) {
+    if (pool)
+      pool->parallelFor(chunkCount, task);
+    else
+      for (int k = 0; k < chunkCount; ++k) task(k);
+  };
+  if (groups > 1) {
+    parent.resize(static_cast<std::size_t>(n));
+    const auto load = [&](int x) { return std::atomic_ref<int>(parent[x]).load(std::memory_order_relaxed); };
+    const auto find = [&](int x) {
+      for (;;) {
+        const int up = load(x);
+        if (up == x) return x;
+        const int upUp = load(up);
+        if (upUp != up) std::atomic_ref<int>(parent[x]).store(upUp, std::memory_order_relaxed);  // halving: an ancestor either way
+        x = up;
+      }
+    };
+    forChunks([&](int k) {
+      for (int index : s.chunks[k].clustered) {
+        const Contact& c = report.contacts[index];
+        std::atomic_ref<int>(parent[c.bodyA]).store(c.bodyA, std::memory_order_relaxed);
+        std::atomic_ref<int>(parent[c.bodyB]).store(c.bodyB, std::memory_order_relaxed);
+      }
+    });
+    forChunks([&](int k) {
+      for (int index : s.chunks[k].clustered) {
+        const Contact& c = report.contacts[index];
+        for (int a = c.bodyA, b = c.bodyB;;) {
+          a = find(a);
+          b = find(b);
+          if (a == b) break;
+          if (a > b) std::swap(a, b);
+          int expected = b;  // b is still a root: it goes under the smaller root a
+          if (std::atomic_ref<int>(parent[b]).compare_exchange_weak(expected, a, std::memory_order_relaxed)) break;
         }
       }
-      if (sweep > 0 && clock < kClockLimit && changedAt[c.bodyA] <= s.evaluatedAt[q] &&
-          changedAt[c.bodyB] <= s.evaluatedAt[q])
-        continue;
-      s.evaluatedAt[q] = clock;
-      const ContactImpulse r = resolveContactWithLever(states[c.bodyA], states[c.bodyB], *levers[q],
-                                                       c.normalInertial, restitution);
-      if (!r.applied) continue;
-      anyApplied = true;
-      if (clock < kClockLimit) ++clock;
-      changedAt[c.bodyA] = changedAt[c.bodyB] = clock;
-      clusteredImpulses.push_back({clustered[q], c.bodyA, c.bodyB, r.approachSpeed, r.impulse, sweep});
-    }
-    sweeps = sweep + 1;
-    if (!anyApplied) break;
-    limitReached = sweep + 1 == maxSweeps;
+    });
+    forChunks([&](int k) {
+      Scratch::Chunk& chunk = s.chunks[k];
+      if (static_cast<int>(chunk.byGroup.size()) < groups) chunk.byGroup.resize(static_cast<std::size_t>(groups));
+      for (int g = 0; g < groups; ++g) chunk.byGroup[g].clear();
+      for (int index : chunk.clustered)
+        chunk.byGroup[find(report.contacts[index].bodyA) % groups].push_back(index);
+    });
   }
+  std::vector<int>& changedAt = degree;
+  // A contact whose two bodies got no impulse since it was last found not approaching would
+  // find the same S (the same bits: nothing it reads has changed), so a sweep after the first
+  // skips it; only contacts next to an impulse are looked at again. Stamps, per group:
+  // changedAt[body] = the group's clock at the body's last impulse, evaluatedAt[q] = the clock
+  // when the group's contact q was last evaluated.
+  const auto sweepGroup = [&](int g) {
+    Scratch::Group& group = s.groups[g];
+    group.contacts.clear();
+    group.levers.clear();
+    for (int k = 0; k < chunkCount; ++k)
+      for (int index : groups > 1 ? s.chunks[k].byGroup[g] : s.chunks[k].clustered) {
+        group.contacts.push_back(index);
+        group.levers.push_back(&s.chunks[k].levers[index - contactsBefore[k]]);
+      }
+    group.impulses.clear();
+    group.sweeps = 0;
+    group.limitReached = false;
+    for (int index : group.contacts) {
+      changedAt[report.contacts[index].bodyA] = 0;
+      changedAt[report.contacts[index].bodyB] = 0;
+    }
+    group.evaluatedAt.assign(group.contacts.size(), 0);
+    int clock = 1;
+    constexpr int kClockLimit = 0x7fffff00;  // past it (10^9 impulses), every contact every sweep
+    const std::size_t count = group.contacts.size();
+    for (int sweep = 0; sweep < maxSweeps; ++sweep) {
+      bool anyApplied = false;
+      for (std::size_t q = 0; q < count; ++q) {
+        const Contact& c = report.contacts[group.contacts[q]];
+        if (sweep == 0 && q + kPrefetchAhead < count) {
+          const Contact& ahead = report.contacts[group.contacts[q + kPrefetchAhead]];
+          for (const BodyState* st : {&states[ahead.bodyA], &states[ahead.bodyB]}) {
+            __builtin_prefetch(st, 1);
+            __builtin_prefetch(reinterpret_cast<const char*>(st) + 64, 1);
+          }
+        }
+        if (sweep > 0 && clock < kClockLimit && changedAt[c.bodyA] <= group.evaluatedAt[q] &&
+            changedAt[c.bodyB] <= group.evaluatedAt[q])
+          continue;
+        group.evaluatedAt[q] = clock;
+        const ContactImpulse r = resolveContactWithLever(states[c.bodyA], states[c.bodyB],
+                                                         *group.levers[q], c.normalInertial,
+                                                         restitution);
+        if (!r.applied) continue;
+        anyApplied = true;
+        if (clock < kClockLimit) ++clock;
+        changedAt[c.bodyA] = changedAt[c.bodyB] = clock;
+        group.impulses.push_back(
+            {group.contacts[q], c.bodyA, c.bodyB, r.approachSpeed, r.impulse, sweep});
+      }
+      group.sweeps = sweep + 1;
+      if (!anyApplied) break;
+      group.limitReached = sweep + 1 == maxSweeps;
+    }
+  };
+  if (pool)
+    pool->parallelFor(groups, sweepGroup);
+  else
+    sweepGroup(0);
+
+  int sweeps = 1;  // sweep 0 always runs
+  bool limitReached = false;
   for (int k = 0; k < chunkCount; ++k) {
     sweeps = std::max(sweeps, s.chunks[k].sweeps);
     limitReached |= s.chunks[k].limitReached;
   }
+  for (int g = 0; g < groups; ++g) {
+    sweeps = std::max(sweeps, s.groups[g].sweeps);
+    limitReached |= s.groups[g].limitReached;
+  }
   report.sweeps = sweeps;
 
-  // (sweep, contact) order: the isolated contacts' impulses bucketed by sweep (stably, so in
-  // contact order within one), merged sweep by sweep with the clustered ones (already in that
-  // order).
-  std::vector<int>& sweepStart = s.sweepStart;
-  sweepStart.assign(static_cast<std::size_t>(sweeps) + 1, 0);
-  std::size_t isolatedCount = 0;
-  for (int k = 0; k < chunkCount; ++k) {
-    isolatedCount += s.chunks[k].impulses.size();
-    for (const AppliedImpulse& a : s.chunks[k].impulses) ++sweepStart[a.sweep + 1];
-  }
-  for (int w = 0; w < sweeps; ++w) sweepStart[w + 1] += sweepStart[w];
-  std::vector<AppliedImpulse>& isolated = s.isolatedImpulses;
-  isolated.resize(isolatedCount);
-  for (int k = 0; k < chunkCount; ++k)
-    for (const AppliedImpulse& a : s.chunks[k].impulses) isolated[sweepStart[a.sweep]++] = a;
-  report.impulses.reserve(isolatedCount + clusteredImpulses.size());
-  std::size_t p = 0, q = 0;  // into isolated, clusteredImpulses
-  const auto before = [](const AppliedImpulse& x, const AppliedImpulse& y) {
-    return x.sweep != y.sweep ? x.sweep < y.sweep : x.contactIndex < y.contactIndex;
+  // (sweep, contact) order, the order of one loop over every contact: a counting sort by
+  // contact, then a stable one by sweep. (A contact's impulses all come from one chunk or one
+  // group, in sweep order.)
+  const int contactCount = static_cast<int>(report.contacts.size());
+  std::vector<int>& start = s.sortStart;
+  std::size_t impulseCount = 0;
+  start.assign(static_cast<std::size_t>(contactCount) + 1, 0);
+  const auto eachSource = [&](auto&& fn) {
+    for (int k = 0; k < chunkCount; ++k) fn(s.chunks[k].impulses);
+    for (int g = 0; g < groups; ++g) fn(s.groups[g].impulses);
   };
-  while (p < isolated.size() || q < clusteredImpulses.size()) {
-    if (q == clusteredImpulses.size() ||
-        (p < isolated.size() && before(isolated[p], clusteredImpulses[q])))
-      report.impulses.push_back(isolated[p++]);
-    else
-      report.impulses.push_back(clusteredImpulses[q++]);
-  }
+  eachSource([&](const std::vector<AppliedImpulse>& from) {
+    impulseCount += from.size();
+    for (const AppliedImpulse& a : from) ++start[a.contactIndex + 1];
+  });
+  for (int k = 0; k < contactCount; ++k) start[k + 1] += start[k];
+  std::vector<AppliedImpulse>& byContact = s.sortedImpulses;
+  byContact.resize(impulseCount);
+  eachSource([&](const std::vector<AppliedImpulse>& from) {
+    for (const AppliedImpulse& a : from) byContact[start[a.contactIndex]++] = a;
+  });
+  start.assign(static_cast<std::size_t>(sweeps) + 1, 0);
+  for (const AppliedImpulse& a : byContact) ++start[a.sweep + 1];
+  for (int w = 0; w < sweeps; ++w) start[w + 1] += start[w];
+  report.impulses.resize(impulseCount);
+  for (const AppliedImpulse& a : byContact) report.impulses[start[a.sweep]++] = a;
   if (!limitReached) return report;
 
   // The bound was reached: say whether something still approaches.

@@ -61,6 +61,11 @@ struct CollisionSettings {
   // 10^4 bodies takes about a millisecond, and waking the workers for each of its parallel
   // passes costs more than they save (measured on a shared 2-core VM). Same results either way.
   int minBodiesForThreads = 20000;
+  // After a parallel pass the worker threads poll for the next one this long before they
+  // sleep (a step's passes come a fraction of a millisecond apart, and waking a sleeping
+  // thread took 20-180 us on the 2-core VM). They burn their cores meanwhile: a host that
+  // needs those cores between collision steps can set 0.
+  int workerSpinMicroseconds = 2000;
   // The broadphase keeps its candidate pairs between calls (a Verlet list, core/pair_list.h)
   // with this skin, in units of the bodies' median bounding radius: the list is rebuilt only
   // once the bodies have moved relative to one another by more than the skin on some axis.
@@ -91,7 +96,7 @@ struct ServiceMemory {
 class CollisionService {
  public:
   // Throws std::invalid_argument for a restitution outside [0, 1], maxSweeps < 1,
-  // threads < 0 or a negative or non-finite pairListSkin.
+  // threads < 0, workerSpinMicroseconds < 0 or a negative or non-finite pairListSkin.
   explicit CollisionService(CollisionSettings settings = {});
   ~CollisionService();
   // A copy has the same bodies and settings, and its own (empty) scratch and threads.

@@ -7,8 +7,6 @@ namespace scatter {
 
 namespace {
 
-// How long a worker (and the caller, for its job's end) spins before blocking.
-constexpr auto kSpin = std::chrono::microseconds(200);
 
 inline void relax() {
 #if defined(__x86_64__) || defined(__i386__)
@@ -19,8 +17,8 @@ inline void relax() {
 }
 
 template <class Ready>
-bool spinUntil(Ready ready) {
-  const auto end = std::chrono::steady_clock::now() + kSpin;
+bool spinUntil(std::chrono::microseconds spin, Ready ready) {
+  const auto end = std::chrono::steady_clock::now() + spin;
   for (int i = 0;; ++i) {
     if (ready()) return true;
     relax();
@@ -30,7 +28,7 @@ bool spinUntil(Ready ready) {
 
 }  // namespace
 
-ThreadPool::ThreadPool(int threads) {
+ThreadPool::ThreadPool(int threads, std::chrono::microseconds spin) : spin_(spin) {
   const int workers = std::max(threads, 1) - 1;
   workers_.reserve(static_cast<std::size_t>(workers));
   for (int w = 0; w < workers; ++w) workers_.emplace_back([this] { workerLoop(); });
@@ -49,7 +47,7 @@ ThreadPool::~ThreadPool() {
 void ThreadPool::workerLoop() {
   std::uint64_t seen = 0;
   for (;;) {
-    spinUntil([&] { return generation_.load(std::memory_order_acquire) != seen; });
+    spinUntil(spin_, [&] { return generation_.load(std::memory_order_acquire) != seen; });
     {
       std::unique_lock lock(mutex_);
       if (generation_.load(std::memory_order_relaxed) == seen && !stopping_) {
@@ -120,7 +118,7 @@ void ThreadPool::parallelFor(int count, const std::function<void(int)>& task) {
   lock.lock();
   if (!allDone()) {
     lock.unlock();
-    if (!spinUntil(allDone)) {
+    if (!spinUntil(spin_, allDone)) {
       lock.lock();
       done_.wait(lock, allDone);
       lock.unlock();

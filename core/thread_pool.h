@@ -13,6 +13,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
@@ -26,7 +27,12 @@ namespace scatter {
 class ThreadPool {
  public:
   // threads >= 1: threads - 1 workers are started; the caller of parallelFor is the last one.
-  explicit ThreadPool(int threads);
+  // A worker that finished a job polls for the next one for `spin` before it sleeps (and the
+  // caller polls as long for the end of its job): the collision service's parallel passes of
+  // one step come a fraction of a millisecond apart, and waking a sleeping thread costs 20 to
+  // 180 us on the 2-core VM (measured), which made two threads no faster than one.
+  explicit ThreadPool(int threads, std::chrono::microseconds spin = kDefaultSpin);
+  static constexpr std::chrono::microseconds kDefaultSpin{2000};
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;
@@ -41,9 +47,8 @@ class ThreadPool {
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_, done_;
-  // Bumped (under mutex_) for every parallelFor. A worker that finished a job watches it for
-  // a while before it sleeps on wake_: a step's parallel passes come a fraction of a
-  // millisecond apart, and a sleeping worker costs 25-180 us to wake on the VM (measured).
+  std::chrono::microseconds spin_;
+  // Bumped (under mutex_) for every parallelFor; polled by workers for spin_ before sleeping.
   std::atomic<std::uint64_t> generation_{0};
   bool stopping_ = false;       // under mutex_
   int sleepers_ = 0;            // workers waiting on wake_, under mutex_
