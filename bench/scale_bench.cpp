@@ -95,6 +95,50 @@ void BM_Step_Scatter(benchmark::State& state) {
       static_cast<double>(service.memory().total()) / n;
 }
 
+// The same step under other motions, to show what the kept pair list (core/pair_list.h) is
+// worth and what it costs: motion 0, the two pose sets of BM_Step_Scatter with the list rebuilt
+// every step (pairListSkin = 0, no coherence used: what the grid alone costs); motion 1, a
+// host's motion, every body moved by 1 ms of its velocity (0.6-1.7 mm) before each step, so the
+// list expires every few steps and its rebuilds are averaged in. rebuilds_per_step: how often.
+void BM_StepMotion_Scatter(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(1));
+  const ScaleScene& scene = scaleScene(bodyOf(state), n);
+  const int motion = static_cast<int>(state.range(3));
+  CollisionSettings settings;
+  settings.threads = static_cast<int>(state.range(2));
+  if (motion == 0) settings.pairListSkin = 0.0;
+  CollisionService service(settings);
+  service.reserveBodies(n);
+  for (int i = 0; i < n; ++i) service.addBody(scene.shape, scene.mass);
+  std::vector<BodyState> states = scene.states[1];
+  service.collide(states);
+  states = scene.states[0];
+  service.collide(states);
+  const std::int64_t rebuildsBefore = service.pairListRebuilds();
+  int step = 1;
+  for (auto _ : state) {
+    state.PauseTiming();
+    if (motion == 0) {
+      std::copy(scene.states[step & 1].begin(), scene.states[step & 1].end(), states.begin());
+    } else {
+      for (BodyState& b : states) b.positionInertial += 1e-3 * b.velocityInertial;
+    }
+    ++step;
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(service.collide(states));
+  }
+  state.counters["per_body"] = benchmark::Counter(
+      n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["rebuilds_per_step"] =
+      static_cast<double>(service.pairListRebuilds() - rebuildsBefore) /
+      static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_StepMotion_Scatter)
+    ->ArgNames({"body", "bodies", "threads", "motion"})
+    ->ArgsProduct({{0, 1}, {72200, 1000000}, {1, 2}, {0, 1}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
 // The pair work FCL's callback does once its manager reports an AABB pair: scatter's hierarchy
 // after the broadphase, on bounding spheres formed in the update loop.
 struct PeerPairs {

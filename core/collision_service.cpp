@@ -192,6 +192,10 @@ ServiceMemory CollisionService::memory() const {
   return m;
 }
 
+std::int64_t CollisionService::pairListRebuilds() const {
+  return scratch_ ? scratch_->pairList.rebuilds() : 0;
+}
+
 std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> states,
                                                     HierarchyCounters* countersOut) const {
   return findContactsWith(states, countersOut, false);

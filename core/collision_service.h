@@ -138,6 +138,8 @@ class CollisionService {
 
   // What the service holds now (after a step it includes that step's kept scratch).
   ServiceMemory memory() const;
+  // How many times the broadphase's pair list was built (core/pair_list.h), for benchmarks.
+  std::int64_t pairListRebuilds() const;
 
  private:
   struct BodyType {
