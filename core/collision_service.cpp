@@ -1,6 +1,7 @@
 #include "core/collision_service.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -47,7 +48,7 @@ struct CollisionService::Scratch {
   int skinBodies = -1;  // the body count `skin` was found for
   double skin = 0.0;    // metres
   struct Chunk {
-    std::vector<BodyPair> candidates;
+    std::vector<BodyPair> allPairs;  // with the broadphase switched off
     std::vector<Contact> contacts;
     std::vector<ContactLever> levers;  // per contact, when collide() asks for them
     HierarchyCounters counters;
@@ -60,9 +61,9 @@ struct CollisionService::Scratch {
   };
   std::vector<Chunk> chunks;
   int chunksUsed = 0;  // by the last findContacts; their levers in order are the contacts'
-  std::vector<int> contactsBefore;  // per chunk, during collide()
+  std::vector<int> contactsBefore;         // per chunk, during collide()
   std::vector<std::size_t> contactOffset;  // per chunk, for the join of findContacts
-  struct Group {  // a group of islands of clustered contacts, during collide()
+  struct Group {                // a group of islands of clustered contacts, during collide()
     std::vector<int> contacts;  // indices, increasing
     std::vector<const ContactLever*> levers;
     std::vector<int> evaluatedAt;
@@ -73,8 +74,8 @@ struct CollisionService::Scratch {
   std::vector<Group> groups;
   std::vector<int> parent, sortStart;
   std::vector<AppliedImpulse> sortedImpulses;
-  std::vector<int> changedAt;        // per body, during the impulse sweeps
-  std::vector<int> evaluatedAt;      // per contact, during the impulse sweeps
+  std::vector<int> changedAt;    // per body, during the impulse sweeps
+  std::vector<int> evaluatedAt;  // per contact, during the impulse sweeps
 
   ThreadPool* poolFor(int threads, int spinMicroseconds) {
     if (threads <= 1) return nullptr;
@@ -85,10 +86,9 @@ struct CollisionService::Scratch {
 };
 
 HierarchyCounters& HierarchyCounters::operator+=(const HierarchyCounters& o) {
-  for (auto [mine, theirs] : {std::pair{&broadphase, &o.broadphase},
-                              std::pair{&relativeDistance, &o.relativeDistance},
-                              std::pair{&orientation, &o.orientation},
-                              std::pair{&element, &o.element}}) {
+  for (auto [mine, theirs] :
+       {std::pair{&broadphase, &o.broadphase}, std::pair{&relativeDistance, &o.relativeDistance},
+        std::pair{&orientation, &o.orientation}, std::pair{&element, &o.element}}) {
     mine->pairsIn += theirs->pairsIn;
     mine->pairsPassed += theirs->pairsPassed;
   }
@@ -139,17 +139,21 @@ CollisionService::Scratch& CollisionService::scratch() const {
 BodyId CollisionService::addBody(std::shared_ptr<const Shape> shape, const MassProperties& mass) {
   if (!shape) throw std::invalid_argument("addBody: null shape");
   const Shape* key = shape.get();
-  auto [shapeIt, newShape] = shapeIndex_.try_emplace(key, static_cast<std::uint32_t>(shapes_.size()));
+  auto [shapeIt, newShape] =
+      shapeIndex_.try_emplace(key, static_cast<std::uint32_t>(shapes_.size()));
   if (newShape) shapes_.push_back(std::move(shape));
   // Bit-for-bit equality of its doubles (the struct has no padding): two bodies share an
   // entry only if nothing downstream could tell them apart.
   static_assert(sizeof(MassProperties) % sizeof(double) == 0, "MassProperties: doubles only");
   std::string bytes(sizeof(MassProperties), '\0');
   std::memcpy(bytes.data(), &mass, sizeof(MassProperties));
-  auto [massIt, newMass] = massIndex_.try_emplace(std::move(bytes), static_cast<std::uint32_t>(masses_.size()));
+  auto [massIt, newMass] =
+      massIndex_.try_emplace(std::move(bytes), static_cast<std::uint32_t>(masses_.size()));
   if (newMass) masses_.push_back(mass);
-  const std::uint64_t typeKey = (static_cast<std::uint64_t>(shapeIt->second) << 32) | massIt->second;
-  auto [typeIt, newType] = typeIndex_.try_emplace(typeKey, static_cast<std::uint32_t>(types_.size()));
+  const std::uint64_t typeKey =
+      (static_cast<std::uint64_t>(shapeIt->second) << 32) | massIt->second;
+  auto [typeIt, newType] =
+      typeIndex_.try_emplace(typeKey, static_cast<std::uint32_t>(types_.size()));
   if (newType) types_.push_back({shapeIt->second, massIt->second});
   typeOf_.push_back(typeIt->second);
   return static_cast<BodyId>(typeOf_.size() - 1);
@@ -168,24 +172,23 @@ ServiceMemory CollisionService::memory() const {
                  sizeof(void*);
   if (scratch_) {
     const Scratch& s = *scratch_;
-    m.stepScratch = s.typeSpheres.capacity() * sizeof(Scratch::TypeSphere) +
-                    s.centers.capacity() * sizeof(Vec3) + s.radii.capacity() * sizeof(double) +
-                    s.pairList.scratchBytes() + s.chunks.capacity() * sizeof(Scratch::Chunk) +
-                    s.changedAt.capacity() * sizeof(int) +
-                    s.evaluatedAt.capacity() * sizeof(int) +
-                    (s.contactsBefore.capacity() + s.parent.capacity() + s.sortStart.capacity()) * sizeof(int) +
-                    s.sortedImpulses.capacity() * sizeof(AppliedImpulse) +
-                    s.groups.capacity() * sizeof(Scratch::Group);
+    m.stepScratch =
+        s.typeSpheres.capacity() * sizeof(Scratch::TypeSphere) +
+        s.centers.capacity() * sizeof(Vec3) + s.radii.capacity() * sizeof(double) +
+        s.pairList.scratchBytes() + s.chunks.capacity() * sizeof(Scratch::Chunk) +
+        s.changedAt.capacity() * sizeof(int) + s.evaluatedAt.capacity() * sizeof(int) +
+        (s.contactsBefore.capacity() + s.parent.capacity() + s.sortStart.capacity()) * sizeof(int) +
+        s.sortedImpulses.capacity() * sizeof(AppliedImpulse) +
+        s.groups.capacity() * sizeof(Scratch::Group);
     for (const Scratch::Group& g : s.groups)
       m.stepScratch += (g.contacts.capacity() + g.evaluatedAt.capacity()) * sizeof(int) +
                        g.levers.capacity() * sizeof(const ContactLever*) +
                        g.impulses.capacity() * sizeof(AppliedImpulse);
     for (const Scratch::Chunk& c : s.chunks)
-      m.stepScratch += c.candidates.capacity() * sizeof(BodyPair) +
-                       c.contacts.capacity() * sizeof(Contact) +
-                       c.levers.capacity() * sizeof(ContactLever) +
-                       c.impulses.capacity() * sizeof(AppliedImpulse) +
-                       c.clustered.capacity() * sizeof(int);
+      m.stepScratch +=
+          c.allPairs.capacity() * sizeof(BodyPair) + c.contacts.capacity() * sizeof(Contact) +
+          c.levers.capacity() * sizeof(ContactLever) +
+          c.impulses.capacity() * sizeof(AppliedImpulse) + c.clustered.capacity() * sizeof(int);
     for (const Scratch::Chunk& c : s.chunks)
       for (const auto& g : c.byGroup) m.stepScratch += g.capacity() * sizeof(int);
   }
@@ -210,7 +213,9 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
   const HierarchySwitches& on = settings_.switches;
   Scratch& s = scratch();
   ThreadPool* pool =
-      n >= settings_.minBodiesForThreads ? s.poolFor(resolvedThreadCount(settings_.threads), settings_.workerSpinMicroseconds) : nullptr;
+      n >= settings_.minBodiesForThreads
+          ? s.poolFor(resolvedThreadCount(settings_.threads), settings_.workerSpinMicroseconds)
+          : nullptr;
   s.activePool = pool;
   const auto parallel = [&](int count, const std::function<void(int)>& task) {
     if (pool)
@@ -233,9 +238,10 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
     for (int i = k * kSphereBlock; i < end; ++i) {
       const Scratch::TypeSphere& t = s.typeSpheres[typeOf_[i]];
       // position + b^T c_body, the inertial centre of the bounding sphere [1].
-      s.centers[i] = t.atOrigin ? states[i].positionInertial
-                                : Vec3(states[i].positionInertial +
-                                       rotationBodyToInertial(states[i]) * t.centerBody);
+      s.centers[i] =
+          t.atOrigin
+              ? states[i].positionInertial
+              : Vec3(states[i].positionInertial + rotationBodyToInertial(states[i]) * t.centerBody);
       s.radii[i] = t.radius;
     }
   });
@@ -258,7 +264,6 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
 
   parallel(chunkCount, [&](int k) {
     Scratch::Chunk& chunk = s.chunks[k];
-    chunk.candidates.clear();
     chunk.contacts.clear();
     chunk.levers.clear();
     HierarchyCounters& counters = chunk.counters;
@@ -269,77 +274,94 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
     if (on.broadphase) {
       pairs = s.pairList.chunkPairs(k);
     } else {
+      chunk.allPairs.clear();
       const int end = std::min(n, (k + 1) * kAllPairsRows);
       for (int i = k * kAllPairsRows; i < end; ++i)
-        for (int j = i + 1; j < n; ++j) chunk.candidates.emplace_back(i, j);
-      pairs = chunk.candidates;
+        for (int j = i + 1; j < n; ++j) chunk.allPairs.emplace_back(i, j);
+      pairs = chunk.allPairs;
     }
-    const std::size_t pairCount = pairs.size();
-    for (std::size_t c = 0; c < pairCount; ++c) {
-      // bodyA runs in order, bodyB is anywhere in memory: the centres and states of a pair a
-      // few ahead are fetched while this one is tested (a cache miss each otherwise).
-      if (c + kPrefetchAhead < pairCount) {
-        const auto [pi, pj] = pairs[c + kPrefetchAhead];
-        __builtin_prefetch(&s.centers[pj]);
-        __builtin_prefetch(&states[pi]);
-        __builtin_prefetch(reinterpret_cast<const char*>(&states[pi]) + 64);
-        __builtin_prefetch(&states[pj]);
-        __builtin_prefetch(reinterpret_cast<const char*>(&states[pj]) + 64);
+    // Blocks of the chunk's pairs. Pass 1, branch-free over every pair of a block: the grid's
+    // box test and the relative distance test [1]-[2] on the bounding spheres; the pairs past
+    // both are kept in order. Only their states are fetched, in pass 2 (fetching every listed
+    // pair's states cost a cache line fill for three pairs out of four that go no further).
+    const bool boxTest = on.broadphase, distanceTest = on.relativeDistanceTest;
+    constexpr std::size_t kBlock = 256;
+    std::array<BodyPair, kBlock> near;
+    for (std::size_t blockBegin = 0; blockBegin < pairs.size(); blockBegin += kBlock) {
+      const std::size_t blockEnd = std::min(pairs.size(), blockBegin + kBlock);
+      std::size_t nearCount = 0;
+      for (std::size_t c = blockBegin; c < blockEnd; ++c) {
+        if (c + 2 * kPrefetchAhead < pairs.size())
+          __builtin_prefetch(&s.centers[pairs[c + 2 * kPrefetchAhead].second]);
+        const auto [i, j] = pairs[c];
+        const Vec3 &ci = s.centers[i], &cj = s.centers[j];
+        const bool box = !boxTest || boxesOverlap(ci, s.radii[i], cj, s.radii[j]);
+        const bool close = !distanceTest || relativeDistanceTest(ci, s.radii[i], cj, s.radii[j]);
+        counters.broadphase.pairsPassed += box;
+        near[nearCount] = pairs[c];
+        nearCount += box & close;
       }
-      const auto [i, j] = pairs[c];
-      if (on.broadphase && !boxesOverlap(s.centers[i], s.radii[i], s.centers[j], s.radii[j]))
-        continue;
-      ++counters.broadphase.pairsPassed;
-      if (on.relativeDistanceTest) {
-        ++counters.relativeDistance.pairsIn;
-        if (!relativeDistanceTest(s.centers[i], s.radii[i], s.centers[j], s.radii[j])) continue;
-        ++counters.relativeDistance.pairsPassed;
+      if (distanceTest) {
+        counters.relativeDistance.pairsIn = counters.broadphase.pairsPassed;
+        counters.relativeDistance.pairsPassed += nearCount;
       }
-      const Shape& shapeA = *shapes_[types_[typeOf_[i]].shape];
-      const Shape& shapeB = *shapes_[types_[typeOf_[j]].shape];
-      std::optional<ElementContact> element;
-      Vec3 fromB;
-      Mat3 rotationA, rotationB;  // b^T of each body, for the lever
-      if (shapeA.isCentredSphere && shapeB.isCentredSphere) {
-        // Two spheres centred on their c.g.s: the orientation test has nothing to add, and the
-        // element test [8]-[11] reads neither attitude (one sphere at x = 0 on any axis), so
-        // the chain test runs on the positions alone, without forming the placements.
-        ++counters.element.pairsIn;
-        element = chainContact({&shapeA.chain, states[i].positionInertial, Vec3::UnitX()},
-                               {&shapeB.chain, states[j].positionInertial, Vec3::UnitX()});
-        if (!element) continue;
-        fromB = element->pointFromB;
-        rotationA = rotationBodyToInertial(states[i]);  // only the lever reads them
-        rotationB = rotationBodyToInertial(states[j]);
-      } else {
-        Placement a = placeForPrefilters(shapeA, states[i]);
-        Placement b = placeForPrefilters(shapeB, states[j]);
-        if (on.orientationTest) {
-          ++counters.orientation.pairsIn;
-          if (!orientationTest(a.cylinder, b.cylinder)) continue;
-          ++counters.orientation.pairsPassed;
+      for (std::size_t c = 0; c < nearCount; ++c) {
+        // bodyA runs in order, bodyB is anywhere in memory: the states of a pair a few ahead
+        // are fetched while this one is tested (a cache miss each otherwise).
+        if (c + kPrefetchAhead < nearCount) {
+          const auto [pi, pj] = near[c + kPrefetchAhead];
+          __builtin_prefetch(&states[pi]);
+          __builtin_prefetch(reinterpret_cast<const char*>(&states[pi]) + 64);
+          __builtin_prefetch(&states[pj]);
+          __builtin_prefetch(reinterpret_cast<const char*>(&states[pj]) + 64);
         }
-        completePlacement(a, shapeA, states[i]);
-        completePlacement(b, shapeB, states[j]);
-        ++counters.element.pairsIn;
-        element = elementTest(shapeA, a, states[i], shapeB, b, states[j]);
-        if (!element) continue;
-        // Arms [24] from B's placement: exact differences of nearby positions, never of the
-        // far-from-origin point (see Contact::armA).
-        fromB = element->pointFromB + (b.elementOrigin - states[j].positionInertial);
-        rotationA = a.rotation;
-        rotationB = b.rotation;
-      }
-      ++counters.element.pairsPassed;
-      const Vec3 bToA = states[j].positionInertial - states[i].positionInertial;
-      const Contact& contact = chunk.contacts.emplace_back(
-          Contact{i, j, element->point, element->normal, element->depth, element->touchingPairs,
-                  fromB + bToA, fromB});
-      if (withLevers) {
-        const Mat3 dcmA = rotationA.transpose(), dcmB = rotationB.transpose();  // b [24]
-        chunk.levers.push_back(contactLever(massProperties(i), dcmA, contact.armA,
-                                            massProperties(j), dcmB, contact.armB,
-                                            contact.normalInertial));
+        const auto [i, j] = near[c];
+        const Shape& shapeA = *shapes_[types_[typeOf_[i]].shape];
+        const Shape& shapeB = *shapes_[types_[typeOf_[j]].shape];
+        std::optional<ElementContact> element;
+        Vec3 fromB;
+        Mat3 rotationA, rotationB;  // b^T of each body, for the lever
+        if (shapeA.isCentredSphere && shapeB.isCentredSphere) {
+          // Two spheres centred on their c.g.s: the orientation test has nothing to add, and the
+          // element test [8]-[11] reads neither attitude (one sphere at x = 0 on any axis), so
+          // the chain test runs on the positions alone, without forming the placements.
+          ++counters.element.pairsIn;
+          element = chainContact({&shapeA.chain, states[i].positionInertial, Vec3::UnitX()},
+                                 {&shapeB.chain, states[j].positionInertial, Vec3::UnitX()});
+          if (!element) continue;
+          fromB = element->pointFromB;
+          rotationA = rotationBodyToInertial(states[i]);  // only the lever reads them
+          rotationB = rotationBodyToInertial(states[j]);
+        } else {
+          Placement a = placeForPrefilters(shapeA, states[i]);
+          Placement b = placeForPrefilters(shapeB, states[j]);
+          if (on.orientationTest) {
+            ++counters.orientation.pairsIn;
+            if (!orientationTest(a.cylinder, b.cylinder)) continue;
+            ++counters.orientation.pairsPassed;
+          }
+          completePlacement(a, shapeA, states[i]);
+          completePlacement(b, shapeB, states[j]);
+          ++counters.element.pairsIn;
+          element = elementTest(shapeA, a, states[i], shapeB, b, states[j]);
+          if (!element) continue;
+          // Arms [24] from B's placement: exact differences of nearby positions, never of the
+          // far-from-origin point (see Contact::armA).
+          fromB = element->pointFromB + (b.elementOrigin - states[j].positionInertial);
+          rotationA = a.rotation;
+          rotationB = b.rotation;
+        }
+        ++counters.element.pairsPassed;
+        const Vec3 bToA = states[j].positionInertial - states[i].positionInertial;
+        const Contact& contact = chunk.contacts.emplace_back(
+            Contact{i, j, element->point, element->normal, element->depth, element->touchingPairs,
+                    fromB + bToA, fromB});
+        if (withLevers) {
+          const Mat3 dcmA = rotationA.transpose(), dcmB = rotationB.transpose();  // b [24]
+          chunk.levers.push_back(contactLever(massProperties(i), dcmA, contact.armA,
+                                              massProperties(j), dcmB, contact.armB,
+                                              contact.normalInertial));
+        }
       }
     }
   });
@@ -356,7 +378,8 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
   offset.assign(static_cast<std::size_t>(chunkCount) + 1, 0);
   for (int k = 0; k < chunkCount; ++k) offset[k + 1] = offset[k] + s.chunks[k].contacts.size();
   parallel(chunkCount, [&](int k) {
-    std::copy(s.chunks[k].contacts.begin(), s.chunks[k].contacts.end(), contacts.begin() + offset[k]);
+    std::copy(s.chunks[k].contacts.begin(), s.chunks[k].contacts.end(),
+              contacts.begin() + offset[k]);
   });
   s.chunksUsed = chunkCount;
   if (countersOut) *countersOut = counters;
@@ -424,9 +447,8 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
       }
       int sweep = 0;
       for (; sweep < maxSweeps; ++sweep) {
-        const ContactImpulse r = resolveContactWithLever(states[c.bodyA], states[c.bodyB],
-                                                         chunk.levers[q], c.normalInertial,
-                                                         restitution);
+        const ContactImpulse r = resolveContactWithLever(
+            states[c.bodyA], states[c.bodyB], chunk.levers[q], c.normalInertial, restitution);
         if (!r.applied) break;
         chunk.impulses.push_back({index, c.bodyA, c.bodyB, r.approachSpeed, r.impulse, sweep});
       }
@@ -460,13 +482,17 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   };
   if (groups > 1) {
     parent.resize(static_cast<std::size_t>(n));
-    const auto load = [&](int x) { return std::atomic_ref<int>(parent[x]).load(std::memory_order_relaxed); };
+    const auto load = [&](int x) {
+      return std::atomic_ref<int>(parent[x]).load(std::memory_order_relaxed);
+    };
     const auto find = [&](int x) {
       for (;;) {
         const int up = load(x);
         if (up == x) return x;
         const int upUp = load(up);
-        if (upUp != up) std::atomic_ref<int>(parent[x]).store(upUp, std::memory_order_relaxed);  // halving: an ancestor either way
+        if (upUp != up)
+          std::atomic_ref<int>(parent[x]).store(
+              upUp, std::memory_order_relaxed);  // halving: an ancestor either way
         x = up;
       }
     };
@@ -486,13 +512,16 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
           if (a == b) break;
           if (a > b) std::swap(a, b);
           int expected = b;  // b is still a root: it goes under the smaller root a
-          if (std::atomic_ref<int>(parent[b]).compare_exchange_weak(expected, a, std::memory_order_relaxed)) break;
+          if (std::atomic_ref<int>(parent[b]).compare_exchange_weak(expected, a,
+                                                                    std::memory_order_relaxed))
+            break;
         }
       }
     });
     forChunks([&](int k) {
       Scratch::Chunk& chunk = s.chunks[k];
-      if (static_cast<int>(chunk.byGroup.size()) < groups) chunk.byGroup.resize(static_cast<std::size_t>(groups));
+      if (static_cast<int>(chunk.byGroup.size()) < groups)
+        chunk.byGroup.resize(static_cast<std::size_t>(groups));
       for (int g = 0; g < groups; ++g) chunk.byGroup[g].clear();
       for (int index : chunk.clustered)
         chunk.byGroup[find(report.contacts[index].bodyA) % groups].push_back(index);
@@ -539,9 +568,8 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
             changedAt[c.bodyB] <= group.evaluatedAt[q])
           continue;
         group.evaluatedAt[q] = clock;
-        const ContactImpulse r = resolveContactWithLever(states[c.bodyA], states[c.bodyB],
-                                                         *group.levers[q], c.normalInertial,
-                                                         restitution);
+        const ContactImpulse r = resolveContactWithLever(
+            states[c.bodyA], states[c.bodyB], *group.levers[q], c.normalInertial, restitution);
         if (!r.applied) continue;
         anyApplied = true;
         if (clock < kClockLimit) ++clock;

@@ -124,7 +124,8 @@ void PairList::rebuild(std::span<const Vec3> centers, std::span<const double> ra
 
   grid_.build(centers, grownRadii_, pool);
   const int chunks = grid_.chunkCount();
-  if (static_cast<int>(gridChunks_.size()) < chunks) gridChunks_.resize(static_cast<std::size_t>(chunks));
+  if (static_cast<int>(gridChunks_.size()) < chunks)
+    gridChunks_.resize(static_cast<std::size_t>(chunks));
   forEach(pool, chunks, [&](int k) {
     gridChunks_[k].clear();
     grid_.chunkCandidates(k, gridChunks_[k]);
@@ -144,8 +145,7 @@ void PairList::rebuild(std::span<const Vec3> centers, std::span<const double> ra
   int begin = 0;  // bucketStart_[a] is now the end of a's bucket
   for (int a = 0; a < n; ++a) {
     const int end = bucketStart_[a];
-    if (end - begin > 1)
-      std::sort(pairs_.begin() + begin, pairs_.begin() + end);
+    if (end - begin > 1) std::sort(pairs_.begin() + begin, pairs_.begin() + end);
     begin = end;
   }
 }
@@ -175,11 +175,10 @@ void PairList::chunkCandidates(int chunk, std::vector<BodyPair>& out) const {
 }
 
 std::size_t PairList::scratchBytes() const {
-  std::size_t bytes = builtOffsets_.capacity() * sizeof(Eigen::Vector3f) +
-                      grownRadii_.capacity() * sizeof(double) +
-                      pairs_.capacity() * sizeof(BodyPair) + grid_.scratchBytes() +
-                      gridChunks_.capacity() * sizeof(gridChunks_[0]) +
-                      bucketStart_.capacity() * sizeof(int);
+  std::size_t bytes =
+      builtOffsets_.capacity() * sizeof(Eigen::Vector3f) + grownRadii_.capacity() * sizeof(double) +
+      pairs_.capacity() * sizeof(BodyPair) + grid_.scratchBytes() +
+      gridChunks_.capacity() * sizeof(gridChunks_[0]) + bucketStart_.capacity() * sizeof(int);
   for (const auto& c : gridChunks_) bytes += c.capacity() * sizeof(BodyPair);
   return bytes;
 }

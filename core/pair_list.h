@@ -39,7 +39,9 @@ class PairList {
   // After update(): chunk k's candidates, the pairs whose boxes overlap at these spheres
   // (GridBroadphase's test, the spheres passed to update), appended to `out` in (a, b) order;
   // chunk k's come before chunk k + 1's. Safe for different chunks from different threads.
-  int chunkCount() const { return static_cast<int>((pairs_.size() + kListPairsPerChunk - 1) / kListPairsPerChunk); }
+  int chunkCount() const {
+    return static_cast<int>((pairs_.size() + kListPairsPerChunk - 1) / kListPairsPerChunk);
+  }
   void chunkCandidates(int chunk, std::vector<BodyPair>& out) const;
   // Chunk k's listed pairs, unfiltered, (a, b) order: a caller that applies boxesOverlap itself
   // (the collision service, in its pair loop) gets the same candidates without a copy.
@@ -59,7 +61,7 @@ class PairList {
   std::int64_t rebuilds_ = 0;
   std::span<const Vec3> centers_;  // of the last update (the caller keeps them alive)
   std::span<const double> radii_;
-  Vec3 anchor_ = Vec3::Zero();               // one finite centre of the build
+  Vec3 anchor_ = Vec3::Zero();                 // one finite centre of the build
   std::vector<Eigen::Vector3f> builtOffsets_;  // the build's centres - anchor_
   double offsetRounding_ = 0.0;
   std::vector<double> grownRadii_;

@@ -7,7 +7,6 @@ namespace scatter {
 
 namespace {
 
-
 inline void relax() {
 #if defined(__x86_64__) || defined(__i386__)
   __builtin_ia32_pause();
@@ -52,7 +51,8 @@ void ThreadPool::workerLoop() {
       std::unique_lock lock(mutex_);
       if (generation_.load(std::memory_order_relaxed) == seen && !stopping_) {
         ++sleepers_;
-        wake_.wait(lock, [&] { return stopping_ || generation_.load(std::memory_order_relaxed) != seen; });
+        wake_.wait(
+            lock, [&] { return stopping_ || generation_.load(std::memory_order_relaxed) != seen; });
         --sleepers_;
       }
       if (stopping_) return;

@@ -50,9 +50,9 @@ class ThreadPool {
   std::chrono::microseconds spin_;
   // Bumped (under mutex_) for every parallelFor; polled by workers for spin_ before sleeping.
   std::atomic<std::uint64_t> generation_{0};
-  bool stopping_ = false;       // under mutex_
-  int sleepers_ = 0;            // workers waiting on wake_, under mutex_
-  int inside_ = 0;              // workers between joining a job and leaving it, under mutex_
+  bool stopping_ = false;  // under mutex_
+  int sleepers_ = 0;       // workers waiting on wake_, under mutex_
+  int inside_ = 0;         // workers between joining a job and leaving it, under mutex_
   // The current job, written under mutex_ while inside_ == 0 (no worker reads it then).
   const std::function<void(int)>* task_ = nullptr;
   int count_ = 0;

@@ -3,6 +3,8 @@
 // kept while the bodies' relative motion stays within the skin (a common drift of any size
 // costs nothing) and rebuilt once it does not, or when a body is added, a radius changes or a
 // centre is not finite. Through the service, a kept list changes no contact.
+#include "core/pair_list.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +13,6 @@
 
 #include "core/broadphase.h"
 #include "core/collision_service.h"
-#include "core/pair_list.h"
 #include "tests/core/test_bodies.h"
 
 namespace scatter {
@@ -29,7 +30,8 @@ Spheres randomSpheres(Random& rng, int n, const Vec3& offset = Vec3::Zero()) {
   Spheres s;
   const double side = std::cbrt(n * (4.0 / 3.0) * M_PI * 8.0 * 1.25e-4);
   for (int i = 0; i < n; ++i) {
-    s.centers.push_back(offset + Vec3(rng.uniform(0, side), rng.uniform(0, side), rng.uniform(0, side)));
+    s.centers.push_back(offset +
+                        Vec3(rng.uniform(0, side), rng.uniform(0, side), rng.uniform(0, side)));
     s.radii.push_back(rng.uniform(0.04, 0.06));
   }
   return s;
@@ -118,7 +120,8 @@ TEST(PairList, AddedBodyChangedRadiusOrNonFiniteCentreRebuilds) {
   more.radii.push_back(0.05);
   EXPECT_TRUE(list.update(more.centers, more.radii, skin));
   EXPECT_EQ(listed(list), grid.pairs(more.centers, more.radii));
-  for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+  for (double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     Spheres broken = s;
     broken.centers[9].x() = bad;
     EXPECT_TRUE(list.update(broken.centers, broken.radii, skin));
@@ -172,7 +175,9 @@ TEST(PairList, AKeptListChangesNothingTheServiceFinds) {
       ASSERT_EQ(sa[i].omegaBody, sb[i].omegaBody);
       for (std::vector<BodyState>* s : {&sa, &sb}) {
         (*s)[i].positionInertial += 0.004 * (*s)[i].velocityInertial;  // 4 ms steps
-        (*s)[i].orientation = Quat((*s)[i].orientation * Quat(Eigen::AngleAxisd(0.004 * (*s)[i].omegaBody.norm(), (*s)[i].omegaBody.normalized())));
+        (*s)[i].orientation =
+            Quat((*s)[i].orientation * Quat(Eigen::AngleAxisd(0.004 * (*s)[i].omegaBody.norm(),
+                                                              (*s)[i].omegaBody.normalized())));
       }
     }
   }
