@@ -253,6 +253,28 @@ TEST(CollisionThreads, BadThreadCountIsRejected) {
   EXPECT_THROW(service.setThreads(-2), std::invalid_argument);
   EXPECT_NO_THROW(service.setThreads(0));  // all cores
   EXPECT_GE(resolvedThreadCount(0), 1);
+  CollisionSettings spin;
+  spin.workerSpinMicroseconds = -1;
+  EXPECT_THROW(CollisionService{spin}, std::invalid_argument);
+}
+
+// Workers that sleep at once (no polling) and workers that poll give the same bits.
+TEST(CollisionThreads, SameBitsWithAndWithoutPolling) {
+  const Scene scene = mixedScene(5106, 3000, 1);
+  std::vector<std::vector<BodyState>> results;
+  for (int spinMicroseconds : {0, 2000}) {
+    CollisionSettings settings;
+    settings.threads = 2;
+    settings.minBodiesForThreads = 1;
+    settings.workerSpinMicroseconds = spinMicroseconds;
+    CollisionService service(settings);
+    for (std::size_t i = 0; i < scene.states.size(); ++i) service.addBody(scene.shapes[i], scene.masses[i]);
+    std::vector<BodyState> states = scene.states;
+    for (int step = 0; step < 3; ++step) service.collide(states);
+    results.push_back(states);
+  }
+  for (std::size_t i = 0; i < scene.states.size(); ++i)
+    ASSERT_TRUE(sameState(results[0][i], results[1][i])) << i;
 }
 
 // 3000 bodies of 2 shapes and 3 masses hold 6 interned entries and a 4-byte index each; every
