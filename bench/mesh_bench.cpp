@@ -511,6 +511,7 @@ void BM_Mesh_Memory(benchmark::State& state) {
   constexpr int kBodies = 72'200;
   const std::filesystem::path fine = std::filesystem::path(SCATTER_MESH_DIR) / kMeshFiles[0];
   double meshBytes = 0, bvhBytes[3] = {0, 0, 0}, serviceBytes = 0, statesBytes = 0, total = 0;
+  double stepBytes = 0, stepContacts = 0;
   std::size_t triangles = 0, vertices = 0;
   for (auto _ : state) {
     const std::size_t h0 = heapInUse();
@@ -529,6 +530,23 @@ void BM_Mesh_Memory(benchmark::State& state) {
     std::vector<BodyState> states(kBodies);
     const std::size_t h4 = heapInUse();
     benchmark::DoNotOptimize(states.data());
+    // Then one collide() of the bodies spread as in bench/scale_scene.h (bounding spheres
+    // overlapping 0.5 others on average, random attitudes): what the step's kept scratch adds.
+    {
+      std::mt19937_64 rng(kSeed + 11);
+      const double r = shape->boundingSphere.radius;
+      const double side = std::cbrt((kBodies - 1) * (4.0 / 3.0) * M_PI * 8.0 * r * r * r / 0.5);
+      std::uniform_real_distribution<double> pos(0.0, side);
+      for (BodyState& b : states) {
+        b.positionInertial = Vec3(pos(rng), pos(rng), pos(rng));
+        b.orientation = Quat(randomRotation(rng));
+      }
+    }
+    const CollisionReport report = service.collide(states);
+    const std::size_t h5 = heapInUse();
+    stepContacts = static_cast<double>(report.contacts.size());
+    stepBytes = static_cast<double>(h5 - h4) - static_cast<double>(
+        report.contacts.capacity() * sizeof(Contact) + report.impulses.capacity() * sizeof(AppliedImpulse));
     meshBytes = static_cast<double>(h1 - h0);
     bvhBytes[0] = static_cast<double>(h2 - h1);
     serviceBytes = static_cast<double>(h3 - h2);
@@ -553,6 +571,10 @@ void BM_Mesh_Memory(benchmark::State& state) {
   state.counters["service_bytes_per_body"] = serviceBytes / kBodies;
   state.counters["states_bytes_per_body"] = statesBytes / kBodies;
   state.counters["per_body_bytes"] = (serviceBytes + statesBytes) / kBodies;
+  // The kept scratch of one step (the report itself excluded), and all three together.
+  state.counters["step_scratch_bytes_per_body"] = stepBytes / kBodies;
+  state.counters["step_contacts"] = stepContacts;
+  state.counters["per_body_bytes_after_a_step"] = (serviceBytes + statesBytes + stepBytes) / kBodies;
   state.counters["total_bytes"] = total;
   struct ServiceBodyRecord {  // CollisionService::Body: {shared_ptr<const Shape>, MassProperties}
     std::shared_ptr<const Shape> shape;
