@@ -55,17 +55,16 @@ struct CollisionService::Scratch {
     // collide(): the isolated contacts' impulses, and the indices of the other contacts.
     std::vector<AppliedImpulse> impulses;
     std::vector<int> clustered;
-    std::vector<std::vector<int>> byGroup;  // the clustered ones by group
     int sweeps = 0;
     bool limitReached = false;
   };
   std::vector<Chunk> chunks;
   int chunksUsed = 0;  // by the last findContacts; their levers in order are the contacts'
-  std::vector<int> contactsBefore;         // per chunk, during collide()
-  std::vector<std::size_t> contactOffset;  // per chunk, for the join of findContacts
-  struct Group {                // a group of islands of clustered contacts, during collide()
-    std::vector<int> contacts;  // indices, increasing
+  std::vector<int> contactsBefore;  // per chunk, during collide()
+  struct Group {                    // a group of islands of clustered contacts, during collide()
+    std::vector<int> contacts;      // indices, increasing
     std::vector<const ContactLever*> levers;
+    std::vector<BodyPair> bodies;
     std::vector<int> evaluatedAt;
     std::vector<AppliedImpulse> impulses;
     int sweeps = 0;
@@ -182,6 +181,7 @@ ServiceMemory CollisionService::memory() const {
         s.groups.capacity() * sizeof(Scratch::Group);
     for (const Scratch::Group& g : s.groups)
       m.stepScratch += (g.contacts.capacity() + g.evaluatedAt.capacity()) * sizeof(int) +
+                       g.bodies.capacity() * sizeof(BodyPair) +
                        g.levers.capacity() * sizeof(const ContactLever*) +
                        g.impulses.capacity() * sizeof(AppliedImpulse);
     for (const Scratch::Chunk& c : s.chunks)
@@ -189,8 +189,6 @@ ServiceMemory CollisionService::memory() const {
           c.allPairs.capacity() * sizeof(BodyPair) + c.contacts.capacity() * sizeof(Contact) +
           c.levers.capacity() * sizeof(ContactLever) +
           c.impulses.capacity() * sizeof(AppliedImpulse) + c.clustered.capacity() * sizeof(int);
-    for (const Scratch::Chunk& c : s.chunks)
-      for (const auto& g : c.byGroup) m.stepScratch += g.capacity() * sizeof(int);
   }
   return m;
 }
@@ -373,14 +371,12 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
     contactCount += s.chunks[k].contacts.size();
   }
   counters.broadphase.pairsIn = static_cast<std::uint64_t>(n) * (n > 0 ? n - 1 : 0) / 2;
-  std::vector<Contact> contacts(contactCount);
-  std::vector<std::size_t>& offset = s.contactOffset;
-  offset.assign(static_cast<std::size_t>(chunkCount) + 1, 0);
-  for (int k = 0; k < chunkCount; ++k) offset[k + 1] = offset[k] + s.chunks[k].contacts.size();
-  parallel(chunkCount, [&](int k) {
-    std::copy(s.chunks[k].contacts.begin(), s.chunks[k].contacts.end(),
-              contacts.begin() + offset[k]);
-  });
+  // Joined on this thread: in parallel (into a zero-filled vector) it took longer (0.5-0.6
+  // against 0.3-0.4 ms for 17,500 contacts).
+  std::vector<Contact> contacts;
+  contacts.reserve(contactCount);
+  for (int k = 0; k < chunkCount; ++k)
+    contacts.insert(contacts.end(), s.chunks[k].contacts.begin(), s.chunks[k].contacts.end());
   s.chunksUsed = chunkCount;
   if (countersOut) *countersOut = counters;
   return contacts;
@@ -439,6 +435,14 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
     chunk.sweeps = 0;
     chunk.limitReached = false;
     for (std::size_t q = 0; q < chunk.contacts.size(); ++q) {
+      if (q + kPrefetchAhead < chunk.contacts.size()) {  // bodyB's state is anywhere in memory
+        const Contact& ahead = chunk.contacts[q + kPrefetchAhead];
+        __builtin_prefetch(&degree[ahead.bodyB]);
+        for (const BodyState* st : {&states[ahead.bodyA], &states[ahead.bodyB]}) {
+          __builtin_prefetch(st, 1);
+          __builtin_prefetch(reinterpret_cast<const char*>(st) + 64, 1);
+        }
+      }
       const Contact& c = chunk.contacts[q];
       const int index = contactsBefore[k] + static_cast<int>(q);
       if (degree[c.bodyA] != 1 || degree[c.bodyB] != 1) {
@@ -467,67 +471,50 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   // islands share no body, so each one's sweeps are those of the whole loop restricted to it,
   // and different islands run on different threads. Islands are dealt to `groups` groups by
   // their smallest body id (a function of the contacts alone); each group runs the sweeps over
-  // its contacts in contact order. The islands come from a union-find over the bodies run on
-  // the threads (link by index with compare-and-swap: the root of a set is always its
-  // smallest id, whichever thread linked what).
+  // its contacts in contact order. The islands come from a union-find over the bodies, linked
+  // by index so that a root is its set's smallest id. (Its three passes on the pool took
+  // longer than one serial pass, 0.4 against 0.3 ms for 11,000 contacts.)
   ThreadPool* pool = s.activePool;
   const int groups = pool ? 8 * pool->threadCount() : 1;
   std::vector<int>& parent = s.parent;
+  std::vector<int>& changedAt = degree;
   if (static_cast<int>(s.groups.size()) < groups) s.groups.resize(static_cast<std::size_t>(groups));
-  const auto forChunks = [&](const std::function<void(int)>& task) {
-    if (pool)
-      pool->parallelFor(chunkCount, task);
-    else
-      for (int k = 0; k < chunkCount; ++k) task(k);
+  for (int g = 0; g < groups; ++g) {
+    Scratch::Group& group = s.groups[g];
+    group.contacts.clear();
+    group.levers.clear();
+    group.bodies.clear();
+  }
+  const auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];  // path halving
+    return x;
   };
   if (groups > 1) {
     parent.resize(static_cast<std::size_t>(n));
-    const auto load = [&](int x) {
-      return std::atomic_ref<int>(parent[x]).load(std::memory_order_relaxed);
-    };
-    const auto find = [&](int x) {
-      for (;;) {
-        const int up = load(x);
-        if (up == x) return x;
-        const int upUp = load(up);
-        if (upUp != up)
-          std::atomic_ref<int>(parent[x]).store(
-              upUp, std::memory_order_relaxed);  // halving: an ancestor either way
-        x = up;
-      }
-    };
-    forChunks([&](int k) {
+    for (int k = 0; k < chunkCount; ++k)
       for (int index : s.chunks[k].clustered) {
         const Contact& c = report.contacts[index];
-        std::atomic_ref<int>(parent[c.bodyA]).store(c.bodyA, std::memory_order_relaxed);
-        std::atomic_ref<int>(parent[c.bodyB]).store(c.bodyB, std::memory_order_relaxed);
+        parent[c.bodyA] = c.bodyA;
+        parent[c.bodyB] = c.bodyB;
       }
-    });
-    forChunks([&](int k) {
+    for (int k = 0; k < chunkCount; ++k)
       for (int index : s.chunks[k].clustered) {
         const Contact& c = report.contacts[index];
-        for (int a = c.bodyA, b = c.bodyB;;) {
-          a = find(a);
-          b = find(b);
-          if (a == b) break;
-          if (a > b) std::swap(a, b);
-          int expected = b;  // b is still a root: it goes under the smaller root a
-          if (std::atomic_ref<int>(parent[b]).compare_exchange_weak(expected, a,
-                                                                    std::memory_order_relaxed))
-            break;
-        }
+        const int ra = find(c.bodyA), rb = find(c.bodyB);
+        if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
       }
-    });
-    forChunks([&](int k) {
-      Scratch::Chunk& chunk = s.chunks[k];
-      if (static_cast<int>(chunk.byGroup.size()) < groups)
-        chunk.byGroup.resize(static_cast<std::size_t>(groups));
-      for (int g = 0; g < groups; ++g) chunk.byGroup[g].clear();
-      for (int index : chunk.clustered)
-        chunk.byGroup[find(report.contacts[index].bodyA) % groups].push_back(index);
-    });
   }
-  std::vector<int>& changedAt = degree;
+  // (bodyA, bodyB) side by side in each group: what the skip test of every sweep reads.
+  for (int k = 0; k < chunkCount; ++k)
+    for (int index : s.chunks[k].clustered) {
+      const Contact& c = report.contacts[index];
+      Scratch::Group& group = s.groups[groups > 1 ? find(c.bodyA) % groups : 0];
+      group.contacts.push_back(index);
+      group.levers.push_back(&s.chunks[k].levers[index - contactsBefore[k]]);
+      group.bodies.emplace_back(c.bodyA, c.bodyB);
+      changedAt[c.bodyA] = 0;
+      changedAt[c.bodyB] = 0;
+    }
   // A contact whose two bodies got no impulse since it was last found not approaching would
   // find the same S (the same bits: nothing it reads has changed), so a sweep after the first
   // skips it; only contacts next to an impulse are looked at again. Stamps, per group:
@@ -535,20 +522,9 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   // when the group's contact q was last evaluated.
   const auto sweepGroup = [&](int g) {
     Scratch::Group& group = s.groups[g];
-    group.contacts.clear();
-    group.levers.clear();
-    for (int k = 0; k < chunkCount; ++k)
-      for (int index : groups > 1 ? s.chunks[k].byGroup[g] : s.chunks[k].clustered) {
-        group.contacts.push_back(index);
-        group.levers.push_back(&s.chunks[k].levers[index - contactsBefore[k]]);
-      }
     group.impulses.clear();
     group.sweeps = 0;
     group.limitReached = false;
-    for (int index : group.contacts) {
-      changedAt[report.contacts[index].bodyA] = 0;
-      changedAt[report.contacts[index].bodyB] = 0;
-    }
     group.evaluatedAt.assign(group.contacts.size(), 0);
     int clock = 1;
     constexpr int kClockLimit = 0x7fffff00;  // past it (10^9 impulses), every contact every sweep
@@ -556,26 +532,26 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
     for (int sweep = 0; sweep < maxSweeps; ++sweep) {
       bool anyApplied = false;
       for (std::size_t q = 0; q < count; ++q) {
-        const Contact& c = report.contacts[group.contacts[q]];
+        const auto [a, b] = group.bodies[q];
         if (sweep == 0 && q + kPrefetchAhead < count) {
-          const Contact& ahead = report.contacts[group.contacts[q + kPrefetchAhead]];
-          for (const BodyState* st : {&states[ahead.bodyA], &states[ahead.bodyB]}) {
+          const auto [aheadA, aheadB] = group.bodies[q + kPrefetchAhead];
+          for (const BodyState* st : {&states[aheadA], &states[aheadB]}) {
             __builtin_prefetch(st, 1);
             __builtin_prefetch(reinterpret_cast<const char*>(st) + 64, 1);
           }
         }
-        if (sweep > 0 && clock < kClockLimit && changedAt[c.bodyA] <= group.evaluatedAt[q] &&
-            changedAt[c.bodyB] <= group.evaluatedAt[q])
+        if (sweep > 0 && clock < kClockLimit && changedAt[a] <= group.evaluatedAt[q] &&
+            changedAt[b] <= group.evaluatedAt[q])
           continue;
         group.evaluatedAt[q] = clock;
-        const ContactImpulse r = resolveContactWithLever(
-            states[c.bodyA], states[c.bodyB], *group.levers[q], c.normalInertial, restitution);
+        const ContactImpulse r =
+            resolveContactWithLever(states[a], states[b], *group.levers[q],
+                                    report.contacts[group.contacts[q]].normalInertial, restitution);
         if (!r.applied) continue;
         anyApplied = true;
         if (clock < kClockLimit) ++clock;
-        changedAt[c.bodyA] = changedAt[c.bodyB] = clock;
-        group.impulses.push_back(
-            {group.contacts[q], c.bodyA, c.bodyB, r.approachSpeed, r.impulse, sweep});
+        changedAt[a] = changedAt[b] = clock;
+        group.impulses.push_back({group.contacts[q], a, b, r.approachSpeed, r.impulse, sweep});
       }
       group.sweeps = sweep + 1;
       if (!anyApplied) break;
