@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -409,9 +408,9 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   // (isolated: most of them in a sparse scene) shares no body with any other, so its
   // evaluations are the same whenever they run: it is evaluated in sweep 0, then again in each
   // sweep after one in which it applied an impulse. Those run on the pair-test threads, chunk
-  // by chunk; the other contacts run in the sweeps on this thread. The impulses are then put
-  // in (sweep, contact) order, the order of one loop over every contact: the results are
-  // those of that loop, bit for bit, for any thread count.
+  // by chunk; the other contacts run by island, below. The impulses are then put in (sweep,
+  // contact) order, the order of one loop over every contact: the results are those of that
+  // loop, bit for bit, for any thread count.
   Scratch& s = scratch();
   const int n = bodyCount();
   const int chunkCount = s.chunksUsed;
