@@ -60,23 +60,34 @@ void reportStep(benchmark::State& state, int n, std::size_t heapBytes, long cont
   state.counters["contacts"] = static_cast<double>(contacts);
 }
 
+// A service with the scene's bodies, warmed by a step on each pose set (ending on set 0, in
+// `states`): the scratch is sized, and the heap has once held a step's report (the first
+// report of 10^6 spheres, 30 MB of contacts, is mapped fresh, a page fault per 4 kB: 110 ms on
+// the VM, which a host pays once, not every step).
+std::unique_ptr<CollisionService> warmedService(const ScaleScene& scene, int n,
+                                                const CollisionSettings& settings,
+                                                std::vector<BodyState>& states) {
+  auto service = std::make_unique<CollisionService>(settings);
+  service->reserveBodies(n);
+  for (int i = 0; i < n; ++i) service->addBody(scene.shape, scene.mass);
+  states = scene.states[1];
+  service->collide(states);
+  states = scene.states[0];
+  service->collide(states);
+  return service;
+}
+
 void BM_Step_Scatter(benchmark::State& state) {
   const int n = static_cast<int>(state.range(1));
   const ScaleScene& scene = scaleScene(bodyOf(state), n);
   const std::size_t heapBefore = heapInUse();
   CollisionSettings settings;
   settings.threads = static_cast<int>(state.range(2));
-  CollisionService service(settings);
-  service.reserveBodies(n);
-  for (int i = 0; i < n; ++i) service.addBody(scene.shape, scene.mass);
-  std::vector<BodyState> states = scene.states[1];
-  const std::size_t statesBytes = states.capacity() * sizeof(BodyState);
-  // Warm: the scratch is sized, and the heap has once held a step's report (the first report
-  // of 10^6 spheres, 30 MB of contacts, is mapped fresh, a page fault per 4 kB: 110 ms on the
-  // VM, which a host pays once, not every step).
-  service.collide(states);
-  states = scene.states[0];
-  service.collide(states);
+  std::vector<BodyState> states;
+  states.reserve(static_cast<std::size_t>(n));
+  const std::size_t statesBytes = static_cast<std::size_t>(n) * sizeof(BodyState);
+  const std::unique_ptr<CollisionService> owner = warmedService(scene, n, settings, states);
+  CollisionService& service = *owner;
   const std::size_t heapBytes = heapInUse() - heapBefore - statesBytes;
   long contacts = 0, impulses = 0;
   int step = 1;
@@ -107,13 +118,9 @@ void BM_StepMotion_Scatter(benchmark::State& state) {
   CollisionSettings settings;
   settings.threads = static_cast<int>(state.range(2));
   if (motion == 0) settings.pairListSkin = 0.0;
-  CollisionService service(settings);
-  service.reserveBodies(n);
-  for (int i = 0; i < n; ++i) service.addBody(scene.shape, scene.mass);
-  std::vector<BodyState> states = scene.states[1];
-  service.collide(states);
-  states = scene.states[0];
-  service.collide(states);
+  std::vector<BodyState> states;
+  const std::unique_ptr<CollisionService> owner = warmedService(scene, n, settings, states);
+  CollisionService& service = *owner;
   const std::int64_t rebuildsBefore = service.pairListRebuilds();
   int step = 1;
   for (auto _ : state) {
