@@ -265,8 +265,8 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
     chunk.levers.clear();
     HierarchyCounters& counters = chunk.counters;
     counters = {};
-    // The pair list's pairs, filtered here by the grid's box test (PairList::chunkCandidates
-    // without the copy), or every pair of the chunk's rows.
+    // The pair list's pairs, filtered here by the grid's box test (boxesOverlap), or every pair
+    // of the chunk's rows.
     std::span<const BodyPair> pairs;
     if (on.broadphase) {
       pairs = s.pairList.chunkPairs(k);
@@ -317,7 +317,7 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
         const Shape& shapeB = *shapes_[types_[typeOf_[j]].shape];
         std::optional<ElementContact> element;
         Vec3 fromB;
-        Mat3 rotationA, rotationB;  // b^T of each body, for the lever
+        Mat3 rotationA = Mat3::Zero(), rotationB = Mat3::Zero();  // b^T, for the lever
         if (shapeA.isCentredSphere && shapeB.isCentredSphere) {
           // Two spheres centred on their c.g.s: the orientation test has nothing to add, and the
           // element test [8]-[11] reads neither attitude (one sphere at x = 0 on any axis), so
@@ -327,8 +327,10 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
                                  {&shapeB.chain, states[j].positionInertial, Vec3::UnitX()});
           if (!element) continue;
           fromB = element->pointFromB;
-          rotationA = rotationBodyToInertial(states[i]);  // only the lever reads them
-          rotationB = rotationBodyToInertial(states[j]);
+          if (withLevers) {  // only the lever reads them
+            rotationA = rotationBodyToInertial(states[i]);
+            rotationB = rotationBodyToInertial(states[j]);
+          }
         } else {
           Placement a = placeForPrefilters(shapeA, states[i]);
           Placement b = placeForPrefilters(shapeB, states[j]);

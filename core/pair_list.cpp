@@ -11,7 +11,6 @@ namespace scatter {
 namespace {
 
 constexpr int kCheckBlock = 16384;  // bodies per task of the validity check
-constexpr std::size_t kAhead = 16;  // prefetch distance of the filter's gathers, in pairs
 
 template <class F>
 void forEach(ThreadPool* pool, int count, F&& fn) {
@@ -85,8 +84,6 @@ bool PairList::update(std::span<const Vec3> centers, std::span<const double> rad
                       ThreadPool* pool) {
   assert(centers.size() == radii.size());
   if (pool && pool->threadCount() < 2) pool = nullptr;
-  centers_ = centers;
-  radii_ = radii;
   const bool sameBodies = builtOffsets_.size() == centers.size();
   if (reusable_ && sameBodies && skin == skin_ && holds(centers, radii, pool)) return false;
   skin_ = skin > 0.0 && std::isfinite(skin) ? skin : 0.0;
@@ -155,23 +152,6 @@ std::span<const BodyPair> PairList::chunkPairs(int chunk) const {
   const std::size_t begin = static_cast<std::size_t>(chunk) * kListPairsPerChunk;
   const std::size_t end = std::min(pairs_.size(), begin + kListPairsPerChunk);
   return std::span<const BodyPair>(pairs_).subspan(begin, end - begin);
-}
-
-void PairList::chunkCandidates(int chunk, std::vector<BodyPair>& out) const {
-  const std::span<const BodyPair> listed = chunkPairs(chunk);
-  const std::size_t used = out.size();
-  out.resize(used + listed.size());
-  BodyPair* slot = out.data() + used;
-  for (std::size_t q = 0; q < listed.size(); ++q) {
-    if (q + kAhead < listed.size()) {  // a is near its predecessor's; b's sphere is anywhere
-      __builtin_prefetch(&centers_[listed[q + kAhead].second]);
-      __builtin_prefetch(&radii_[listed[q + kAhead].second]);
-    }
-    const auto [a, b] = listed[q];
-    *slot = listed[q];
-    slot += boxesOverlap(centers_[a], radii_[a], centers_[b], radii_[b]);
-  }
-  out.resize(static_cast<std::size_t>(slot - out.data()));
 }
 
 std::size_t PairList::scratchBytes() const {

@@ -25,7 +25,7 @@ namespace scatter {
 
 class ThreadPool;
 
-// Pairs of the list per chunk handed out by chunkCandidates (a chunk per task of a step).
+// Pairs of the list per chunk handed out by chunkPairs (a chunk per task of a step).
 inline constexpr int kListPairsPerChunk = 2048;
 
 class PairList {
@@ -36,15 +36,12 @@ class PairList {
   bool update(std::span<const Vec3> centers, std::span<const double> radii, double skin,
               ThreadPool* pool = nullptr);
 
-  // After update(): chunk k's candidates, the pairs whose boxes overlap at these spheres
-  // (GridBroadphase's test, the spheres passed to update), appended to `out` in (a, b) order;
-  // chunk k's come before chunk k + 1's. Safe for different chunks from different threads.
+  // After update(): the list in chunks, chunk k's pairs in (a, b) order and before chunk
+  // k + 1's. Filtered by boxesOverlap at the spheres passed to update(), they are the grid's
+  // candidates for those spheres (the collision service filters them in its pair loop).
   int chunkCount() const {
     return static_cast<int>((pairs_.size() + kListPairsPerChunk - 1) / kListPairsPerChunk);
   }
-  void chunkCandidates(int chunk, std::vector<BodyPair>& out) const;
-  // Chunk k's listed pairs, unfiltered, (a, b) order: a caller that applies boxesOverlap itself
-  // (the collision service, in its pair loop) gets the same candidates without a copy.
   std::span<const BodyPair> chunkPairs(int chunk) const;
 
   std::size_t listedPairs() const { return pairs_.size(); }
@@ -59,8 +56,6 @@ class PairList {
   double builtLargest_ = 0.0;
   bool reusable_ = false;  // built with a positive skin
   std::int64_t rebuilds_ = 0;
-  std::span<const Vec3> centers_;  // of the last update (the caller keeps them alive)
-  std::span<const double> radii_;
   Vec3 anchor_ = Vec3::Zero();                 // one finite centre of the build
   std::vector<Eigen::Vector3f> builtOffsets_;  // the build's centres - anchor_
   double offsetRounding_ = 0.0;

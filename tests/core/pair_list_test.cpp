@@ -37,9 +37,13 @@ Spheres randomSpheres(Random& rng, int n, const Vec3& offset = Vec3::Zero()) {
   return s;
 }
 
-std::vector<BodyPair> listed(const PairList& list) {
+// The list's pairs filtered by the grid's box test at these spheres, chunk after chunk: what
+// the collision service's pair loop takes as its candidates.
+std::vector<BodyPair> listed(const PairList& list, const Spheres& s) {
   std::vector<BodyPair> out;
-  for (int k = 0; k < list.chunkCount(); ++k) list.chunkCandidates(k, out);
+  for (int k = 0; k < list.chunkCount(); ++k)
+    for (const auto& [a, b] : list.chunkPairs(k))
+      if (boxesOverlap(s.centers[a], s.radii[a], s.centers[b], s.radii[b])) out.emplace_back(a, b);
   return out;
 }
 
@@ -56,7 +60,7 @@ void expectTheGridAlongAWalk(double step, const Vec3& drift, double skin, int mi
   for (int t = 0; t < 60; ++t) {
     rebuilt += list.update(s.centers, s.radii, skin);
     const std::vector<BodyPair> expected = grid.pairs(s.centers, s.radii);
-    ASSERT_EQ(listed(list), expected) << "step " << t;
+    ASSERT_EQ(listed(list, s), expected) << "step " << t;
     found += expected.size();
     for (Vec3& c : s.centers) c += drift + rng.inBox(step);
   }
@@ -114,19 +118,19 @@ TEST(PairList, AddedBodyChangedRadiusOrNonFiniteCentreRebuilds) {
   Spheres grown = s;
   grown.radii[5] *= 1.5;
   EXPECT_TRUE(list.update(grown.centers, grown.radii, skin));
-  EXPECT_EQ(listed(list), grid.pairs(grown.centers, grown.radii));
+  EXPECT_EQ(listed(list, grown), grid.pairs(grown.centers, grown.radii));
   Spheres more = s;
   more.centers.push_back(s.centers[3]);
   more.radii.push_back(0.05);
   EXPECT_TRUE(list.update(more.centers, more.radii, skin));
-  EXPECT_EQ(listed(list), grid.pairs(more.centers, more.radii));
+  EXPECT_EQ(listed(list, more), grid.pairs(more.centers, more.radii));
   for (double bad :
        {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     Spheres broken = s;
     broken.centers[9].x() = bad;
     EXPECT_TRUE(list.update(broken.centers, broken.radii, skin));
     EXPECT_TRUE(list.update(broken.centers, broken.radii, skin));  // never kept
-    EXPECT_EQ(listed(list), grid.pairs(broken.centers, broken.radii));
+    EXPECT_EQ(listed(list, broken), grid.pairs(broken.centers, broken.radii));
   }
 }
 
