@@ -73,7 +73,6 @@ struct CollisionService::Scratch {
   std::vector<int> parent, sortStart;
   std::vector<AppliedImpulse> sortedImpulses;
   std::vector<int> changedAt;    // per body, during the impulse sweeps
-  std::vector<int> evaluatedAt;  // per contact, during the impulse sweeps
 
   ThreadPool* poolFor(int threads, int spinMicroseconds) {
     if (threads <= 1) return nullptr;
@@ -174,7 +173,7 @@ ServiceMemory CollisionService::memory() const {
         s.typeSpheres.capacity() * sizeof(Scratch::TypeSphere) +
         s.centers.capacity() * sizeof(Vec3) + s.radii.capacity() * sizeof(double) +
         s.pairList.scratchBytes() + s.chunks.capacity() * sizeof(Scratch::Chunk) +
-        s.changedAt.capacity() * sizeof(int) + s.evaluatedAt.capacity() * sizeof(int) +
+        s.changedAt.capacity() * sizeof(int) +
         (s.contactsBefore.capacity() + s.parent.capacity() + s.sortStart.capacity()) * sizeof(int) +
         s.sortedImpulses.capacity() * sizeof(AppliedImpulse) +
         s.groups.capacity() * sizeof(Scratch::Group);
