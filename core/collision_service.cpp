@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -48,10 +49,12 @@ struct CollisionService::Scratch {
   double skin = 0.0;    // metres
   struct Chunk {
     std::vector<BodyPair> allPairs;  // with the broadphase switched off
+    std::vector<BodyPair> near;      // the pairs past the box and relative distance tests
     std::vector<Contact> contacts;
     std::vector<ContactLever> levers;  // per contact, when collide() asks for them
     HierarchyCounters counters;
-    // collide(): the isolated contacts' impulses, and the indices of the other contacts.
+    // collide(): the isolated contacts' impulses, and the indices of the other contacts
+    // (within the chunk until collide() adds the contacts of the chunks before).
     std::vector<AppliedImpulse> impulses;
     std::vector<int> clustered;
     int sweeps = 0;
@@ -72,7 +75,8 @@ struct CollisionService::Scratch {
   std::vector<Group> groups;
   std::vector<int> parent, sortStart;
   std::vector<AppliedImpulse> sortedImpulses;
-  std::vector<int> changedAt;    // per body, during the impulse sweeps
+  // Per body: its near pairs (pass 1 of a collide()), then the impulse sweeps' stamps.
+  std::vector<int> changedAt;
 
   ThreadPool* poolFor(int threads, int spinMicroseconds) {
     if (threads <= 1) return nullptr;
@@ -184,7 +188,8 @@ ServiceMemory CollisionService::memory() const {
                        g.impulses.capacity() * sizeof(AppliedImpulse);
     for (const Scratch::Chunk& c : s.chunks)
       m.stepScratch +=
-          c.allPairs.capacity() * sizeof(BodyPair) + c.contacts.capacity() * sizeof(Contact) +
+          (c.allPairs.capacity() + c.near.capacity()) * sizeof(BodyPair) +
+          c.contacts.capacity() * sizeof(Contact) +
           c.levers.capacity() * sizeof(ContactLever) +
           c.impulses.capacity() * sizeof(AppliedImpulse) + c.clustered.capacity() * sizeof(int);
   }
@@ -197,16 +202,17 @@ std::int64_t CollisionService::pairListRebuilds() const {
 
 std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> states,
                                                     HierarchyCounters* countersOut) const {
-  return findContactsWith(states, countersOut, false);
+  return findContactsWith(states, countersOut, {});
 }
 
 std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyState> states,
                                                         HierarchyCounters* countersOut,
-                                                        bool withLevers) const {
+                                                        std::span<BodyState> resolving) const {
   const int n = bodyCount();
   if (static_cast<int>(states.size()) != n)
     throw std::invalid_argument("findContacts: one state per registered body expected");
   const HierarchySwitches& on = settings_.switches;
+  const bool withLevers = !resolving.empty();
   Scratch& s = scratch();
   ThreadPool* pool =
       n >= settings_.minBodiesForThreads
@@ -257,11 +263,18 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
     chunkCount = (n + kAllPairsRows - 1) / kAllPairsRows;
   }
   if (static_cast<int>(s.chunks.size()) < chunkCount) s.chunks.resize(chunkCount);
+  // collide(): how many near pairs each body is in, counted in pass 1 (integer sums: the same
+  // whatever the threads' order).
+  std::vector<int>& nearCount = s.changedAt;
+  if (withLevers) nearCount.assign(static_cast<std::size_t>(n), 0);
 
+  // Pass 1, branch-free over every candidate: the grid's box test and the relative distance
+  // test [1]-[2] on the bounding spheres; the pairs past both are kept in order. Only their
+  // states are fetched, in pass 2 (fetching every listed pair's states cost a cache line fill
+  // for three pairs out of four that go no further).
   parallel(chunkCount, [&](int k) {
     Scratch::Chunk& chunk = s.chunks[k];
-    chunk.contacts.clear();
-    chunk.levers.clear();
+    chunk.near.clear();
     HierarchyCounters& counters = chunk.counters;
     counters = {};
     // The pair list's pairs, filtered here by the grid's box test (boxesOverlap), or every pair
@@ -276,91 +289,129 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
         for (int j = i + 1; j < n; ++j) chunk.allPairs.emplace_back(i, j);
       pairs = chunk.allPairs;
     }
-    // Blocks of the chunk's pairs. Pass 1, branch-free over every pair of a block: the grid's
-    // box test and the relative distance test [1]-[2] on the bounding spheres; the pairs past
-    // both are kept in order. Only their states are fetched, in pass 2 (fetching every listed
-    // pair's states cost a cache line fill for three pairs out of four that go no further).
     const bool boxTest = on.broadphase, distanceTest = on.relativeDistanceTest;
-    constexpr std::size_t kBlock = 256;
-    std::array<BodyPair, kBlock> near;
-    for (std::size_t blockBegin = 0; blockBegin < pairs.size(); blockBegin += kBlock) {
-      const std::size_t blockEnd = std::min(pairs.size(), blockBegin + kBlock);
-      std::size_t nearCount = 0;
-      for (std::size_t c = blockBegin; c < blockEnd; ++c) {
-        if (c + 2 * kPrefetchAhead < pairs.size())
-          __builtin_prefetch(&s.centers[pairs[c + 2 * kPrefetchAhead].second]);
-        const auto [i, j] = pairs[c];
-        const Vec3 &ci = s.centers[i], &cj = s.centers[j];
-        const bool box = !boxTest || boxesOverlap(ci, s.radii[i], cj, s.radii[j]);
-        const bool close = !distanceTest || relativeDistanceTest(ci, s.radii[i], cj, s.radii[j]);
-        counters.broadphase.pairsPassed += box;
-        near[nearCount] = pairs[c];
-        nearCount += box & close;
+    chunk.near.resize(pairs.size());
+    std::size_t nearPairs = 0;
+    for (std::size_t c = 0; c < pairs.size(); ++c) {
+      if (c + 2 * kPrefetchAhead < pairs.size()) {  // bodyB is anywhere in memory
+        const int ahead = pairs[c + 2 * kPrefetchAhead].second;
+        __builtin_prefetch(&s.centers[ahead]);
+        __builtin_prefetch(&s.radii[ahead]);
       }
-      if (distanceTest) {
-        counters.relativeDistance.pairsIn = counters.broadphase.pairsPassed;
-        counters.relativeDistance.pairsPassed += nearCount;
+      const auto [i, j] = pairs[c];
+      const Vec3 &ci = s.centers[i], &cj = s.centers[j];
+      const bool box = !boxTest || boxesOverlap(ci, s.radii[i], cj, s.radii[j]);
+      const bool close = !distanceTest || relativeDistanceTest(ci, s.radii[i], cj, s.radii[j]);
+      counters.broadphase.pairsPassed += box;
+      chunk.near[nearPairs] = pairs[c];
+      nearPairs += box & close;
+    }
+    chunk.near.resize(nearPairs);
+    if (distanceTest) {
+      counters.relativeDistance.pairsIn = counters.broadphase.pairsPassed;
+      counters.relativeDistance.pairsPassed = nearPairs;
+    }
+    if (withLevers)
+      for (const auto& [i, j] : chunk.near) {
+        std::atomic_ref<int>(nearCount[i]).fetch_add(1, std::memory_order_relaxed);
+        std::atomic_ref<int>(nearCount[j]).fetch_add(1, std::memory_order_relaxed);
       }
-      for (std::size_t c = 0; c < nearCount; ++c) {
-        // bodyA runs in order, bodyB is anywhere in memory: the states of a pair a few ahead
-        // are fetched while this one is tested (a cache miss each otherwise).
-        if (c + kPrefetchAhead < nearCount) {
-          const auto [pi, pj] = near[c + kPrefetchAhead];
-          __builtin_prefetch(&states[pi]);
-          __builtin_prefetch(reinterpret_cast<const char*>(&states[pi]) + 64);
-          __builtin_prefetch(&states[pj]);
-          __builtin_prefetch(reinterpret_cast<const char*>(&states[pj]) + 64);
+  });
+
+  // Pass 2: the orientation and element tests [3]-[11] of the near pairs. In collide(), a
+  // contact of two bodies that are in no other near pair is isolated: no other contact of the
+  // step touches either body, so its evaluations in the resolution loop of [36] are the same
+  // whenever they run, and they run here, while its states are in cache. (A contact that is
+  // its bodies' only one but not their only near pair goes with the clustered ones, as an
+  // island of its own: the same evaluations.) Its impulses are put in order in collide().
+  const int maxSweeps = settings_.maxSweeps;
+  const double restitution = settings_.restitution;
+  parallel(chunkCount, [&](int k) {
+    Scratch::Chunk& chunk = s.chunks[k];
+    chunk.contacts.clear();
+    chunk.levers.clear();
+    chunk.impulses.clear();
+    chunk.clustered.clear();
+    chunk.sweeps = 0;
+    chunk.limitReached = false;
+    HierarchyCounters& counters = chunk.counters;
+    const std::span<const BodyPair> near = chunk.near;
+    for (std::size_t c = 0; c < near.size(); ++c) {
+      // bodyA runs in order, bodyB is anywhere in memory: the states of a pair a few ahead
+      // are fetched while this one is tested (a cache miss each otherwise).
+      if (c + kPrefetchAhead < near.size()) {
+        const auto [pi, pj] = near[c + kPrefetchAhead];
+        for (const BodyState* st : {&states[pi], &states[pj]}) {
+          __builtin_prefetch(st);
+          __builtin_prefetch(reinterpret_cast<const char*>(st) + 64);
         }
-        const auto [i, j] = near[c];
-        const Shape& shapeA = *shapes_[types_[typeOf_[i]].shape];
-        const Shape& shapeB = *shapes_[types_[typeOf_[j]].shape];
-        std::optional<ElementContact> element;
-        Vec3 fromB;
-        Mat3 rotationA = Mat3::Zero(), rotationB = Mat3::Zero();  // b^T, for the lever
-        if (shapeA.isCentredSphere && shapeB.isCentredSphere) {
-          // Two spheres centred on their c.g.s: the orientation test has nothing to add, and the
-          // element test [8]-[11] reads neither attitude (one sphere at x = 0 on any axis), so
-          // the chain test runs on the positions alone, without forming the placements.
-          ++counters.element.pairsIn;
-          element = chainContact({&shapeA.chain, states[i].positionInertial, Vec3::UnitX()},
-                                 {&shapeB.chain, states[j].positionInertial, Vec3::UnitX()});
-          if (!element) continue;
-          fromB = element->pointFromB;
-          if (withLevers) {  // only the lever reads them
-            rotationA = rotationBodyToInertial(states[i]);
-            rotationB = rotationBodyToInertial(states[j]);
-          }
-        } else {
-          Placement a = placeForPrefilters(shapeA, states[i]);
-          Placement b = placeForPrefilters(shapeB, states[j]);
-          if (on.orientationTest) {
-            ++counters.orientation.pairsIn;
-            if (!orientationTest(a.cylinder, b.cylinder)) continue;
-            ++counters.orientation.pairsPassed;
-          }
-          completePlacement(a, shapeA, states[i]);
-          completePlacement(b, shapeB, states[j]);
-          ++counters.element.pairsIn;
-          element = elementTest(shapeA, a, states[i], shapeB, b, states[j]);
-          if (!element) continue;
-          // Arms [24] from B's placement: exact differences of nearby positions, never of the
-          // far-from-origin point (see Contact::armA).
-          fromB = element->pointFromB + (b.elementOrigin - states[j].positionInertial);
-          rotationA = a.rotation;
-          rotationB = b.rotation;
-        }
-        ++counters.element.pairsPassed;
-        const Vec3 bToA = states[j].positionInertial - states[i].positionInertial;
-        const Contact& contact = chunk.contacts.emplace_back(
-            Contact{i, j, element->point, element->normal, element->depth, element->touchingPairs,
-                    fromB + bToA, fromB});
-        if (withLevers) {
-          const Mat3 dcmA = rotationA.transpose(), dcmB = rotationB.transpose();  // b [24]
-          chunk.levers.push_back(contactLever(massProperties(i), dcmA, contact.armA,
-                                              massProperties(j), dcmB, contact.armB,
-                                              contact.normalInertial));
-        }
+        __builtin_prefetch(&typeOf_[pj]);
+        if (withLevers) __builtin_prefetch(&nearCount[pj]);
       }
+      const auto [i, j] = near[c];
+      const Shape& shapeA = *shapes_[types_[typeOf_[i]].shape];
+      const Shape& shapeB = *shapes_[types_[typeOf_[j]].shape];
+      std::optional<ElementContact> element;
+      Vec3 fromB;
+      Mat3 rotationA = Mat3::Zero(), rotationB = Mat3::Zero();  // b^T, for the lever
+      if (shapeA.isCentredSphere && shapeB.isCentredSphere) {
+        // Two spheres centred on their c.g.s: the orientation test has nothing to add, and the
+        // element test [8]-[11] reads neither attitude (one sphere at x = 0 on any axis), so
+        // the chain test runs on the positions alone, without forming the placements.
+        ++counters.element.pairsIn;
+        element = chainContact({&shapeA.chain, states[i].positionInertial, Vec3::UnitX()},
+                               {&shapeB.chain, states[j].positionInertial, Vec3::UnitX()});
+        if (!element) continue;
+        fromB = element->pointFromB;
+        if (withLevers) {  // only the lever reads them
+          rotationA = rotationBodyToInertial(states[i]);
+          rotationB = rotationBodyToInertial(states[j]);
+        }
+      } else {
+        Placement a = placeForPrefilters(shapeA, states[i]);
+        Placement b = placeForPrefilters(shapeB, states[j]);
+        if (on.orientationTest) {
+          ++counters.orientation.pairsIn;
+          if (!orientationTest(a.cylinder, b.cylinder)) continue;
+          ++counters.orientation.pairsPassed;
+        }
+        completePlacement(a, shapeA, states[i]);
+        completePlacement(b, shapeB, states[j]);
+        ++counters.element.pairsIn;
+        element = elementTest(shapeA, a, states[i], shapeB, b, states[j]);
+        if (!element) continue;
+        // Arms [24] from B's placement: exact differences of nearby positions, never of the
+        // far-from-origin point (see Contact::armA).
+        fromB = element->pointFromB + (b.elementOrigin - states[j].positionInertial);
+        rotationA = a.rotation;
+        rotationB = b.rotation;
+      }
+      ++counters.element.pairsPassed;
+      const Vec3 bToA = states[j].positionInertial - states[i].positionInertial;
+      const Contact& contact = chunk.contacts.emplace_back(
+          Contact{i, j, element->point, element->normal, element->depth, element->touchingPairs,
+                  fromB + bToA, fromB});
+      if (!withLevers) continue;
+      const Mat3 dcmA = rotationA.transpose(), dcmB = rotationB.transpose();  // b [24]
+      const ContactLever& lever = chunk.levers.emplace_back(
+          contactLever(massProperties(i), dcmA, contact.armA, massProperties(j), dcmB,
+                       contact.armB, contact.normalInertial));
+      const int index = static_cast<int>(chunk.contacts.size()) - 1;  // within the chunk
+      if (nearCount[i] != 1 || nearCount[j] != 1) {
+        chunk.clustered.push_back(index);
+        continue;
+      }
+      int sweep = 0;
+      for (; sweep < maxSweeps; ++sweep) {
+        const ContactImpulse r = resolveContactWithLever(resolving[i], resolving[j], lever,
+                                                         contact.normalInertial, restitution);
+        if (!r.applied) break;
+        chunk.impulses.push_back({index, i, j, r.approachSpeed, r.impulse, sweep});
+      }
+      // Evaluated in sweeps 0..sweep (the last found it not approaching), or in all of them
+      // with an impulse in the last: the bound is reached.
+      chunk.sweeps = std::max(chunk.sweeps, sweep == maxSweeps ? maxSweeps : sweep + 1);
+      chunk.limitReached |= sweep == maxSweeps;
     }
   });
 
@@ -400,72 +451,29 @@ double CollisionService::medianBoundingRadius() const {
 
 CollisionReport CollisionService::collide(std::span<BodyState> states) {
   CollisionReport report;
-  report.contacts = findContactsWith(states, &report.counters, true);
+  report.contacts = findContactsWith(states, &report.counters, states);
   totals_ += report.counters;
   if (report.contacts.empty()) return report;
 
   // The resolution loop of [36] is a sequence of sweeps over the contacts in (bodyA, bodyB)
-  // order, repeated until none applies an impulse. A contact that is its two bodies' only one
-  // (isolated: most of them in a sparse scene) shares no body with any other, so its
-  // evaluations are the same whenever they run: it is evaluated in sweep 0, then again in each
-  // sweep after one in which it applied an impulse. Those run on the pair-test threads, chunk
-  // by chunk; the other contacts run by island, below. The impulses are then put in (sweep,
-  // contact) order, the order of one loop over every contact: the results are those of that
-  // loop, bit for bit, for any thread count.
+  // order, repeated until none applies an impulse. The isolated contacts (see pass 2 of
+  // findContactsWith) were resolved there, chunk by chunk on the pair-test threads; the other
+  // contacts run by island, below. The impulses are then put in (sweep, contact) order, the
+  // order of one loop over every contact: the results are those of that loop, bit for bit, for
+  // any thread count.
   Scratch& s = scratch();
   const int n = bodyCount();
   const int chunkCount = s.chunksUsed;
   std::vector<int>& contactsBefore = s.contactsBefore;  // per chunk: its first contact's index
   contactsBefore.assign(static_cast<std::size_t>(chunkCount) + 1, 0);
-  for (int k = 0; k < chunkCount; ++k)
-    contactsBefore[k + 1] = contactsBefore[k] + static_cast<int>(s.chunks[k].contacts.size());
-  // Contacts per body, then (below) reused as changedAt for the bodies of clustered contacts.
-  std::vector<int>& degree = s.changedAt;
-  degree.assign(static_cast<std::size_t>(n), 0);
-  for (const Contact& c : report.contacts) {
-    ++degree[c.bodyA];
-    ++degree[c.bodyB];
+  for (int k = 0; k < chunkCount; ++k) {
+    Scratch::Chunk& chunk = s.chunks[k];
+    contactsBefore[k + 1] = contactsBefore[k] + static_cast<int>(chunk.contacts.size());
+    for (int& index : chunk.clustered) index += contactsBefore[k];
+    for (AppliedImpulse& a : chunk.impulses) a.contactIndex += contactsBefore[k];
   }
   const int maxSweeps = settings_.maxSweeps;
   const double restitution = settings_.restitution;
-  const auto isolatedChunk = [&](int k) {
-    Scratch::Chunk& chunk = s.chunks[k];
-    chunk.impulses.clear();
-    chunk.clustered.clear();
-    chunk.sweeps = 0;
-    chunk.limitReached = false;
-    for (std::size_t q = 0; q < chunk.contacts.size(); ++q) {
-      if (q + kPrefetchAhead < chunk.contacts.size()) {  // bodyB's state is anywhere in memory
-        const Contact& ahead = chunk.contacts[q + kPrefetchAhead];
-        __builtin_prefetch(&degree[ahead.bodyB]);
-        for (const BodyState* st : {&states[ahead.bodyA], &states[ahead.bodyB]}) {
-          __builtin_prefetch(st, 1);
-          __builtin_prefetch(reinterpret_cast<const char*>(st) + 64, 1);
-        }
-      }
-      const Contact& c = chunk.contacts[q];
-      const int index = contactsBefore[k] + static_cast<int>(q);
-      if (degree[c.bodyA] != 1 || degree[c.bodyB] != 1) {
-        chunk.clustered.push_back(index);
-        continue;
-      }
-      int sweep = 0;
-      for (; sweep < maxSweeps; ++sweep) {
-        const ContactImpulse r = resolveContactWithLever(
-            states[c.bodyA], states[c.bodyB], chunk.levers[q], c.normalInertial, restitution);
-        if (!r.applied) break;
-        chunk.impulses.push_back({index, c.bodyA, c.bodyB, r.approachSpeed, r.impulse, sweep});
-      }
-      // Evaluated in sweeps 0..sweep (the last found it not approaching), or in all of them
-      // with an impulse in the last: the bound is reached.
-      chunk.sweeps = std::max(chunk.sweeps, sweep == maxSweeps ? maxSweeps : sweep + 1);
-      chunk.limitReached |= sweep == maxSweeps;
-    }
-  };
-  if (ThreadPool* pool = s.activePool)
-    pool->parallelFor(chunkCount, isolatedChunk);
-  else
-    for (int k = 0; k < chunkCount; ++k) isolatedChunk(k);
 
   // The clustered contacts, grouped by island (the connected sets of the contact graph): the
   // islands share no body, so each one's sweeps are those of the whole loop restricted to it,
@@ -477,7 +485,7 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   ThreadPool* pool = s.activePool;
   const int groups = pool ? 8 * pool->threadCount() : 1;
   std::vector<int>& parent = s.parent;
-  std::vector<int>& changedAt = degree;
+  std::vector<int>& changedAt = s.changedAt;  // set to 0 below for the clustered bodies
   if (static_cast<int>(s.groups.size()) < groups) s.groups.resize(static_cast<std::size_t>(groups));
   for (int g = 0; g < groups; ++g) {
     Scratch::Group& group = s.groups[g];

@@ -148,9 +148,12 @@ class CollisionService {
   };
   struct Scratch;  // a step's buffers and the thread pool (collision_service.cpp)
   Scratch& scratch() const;
-  // findContacts, and with each contact's ContactLever in the scratch if withLevers.
+  // findContacts; for collide(), `resolving` is the same states, writable: then each
+  // contact's ContactLever is kept in the scratch, and a contact between two bodies that have
+  // no other candidate is resolved on the spot (collide() resolves the rest).
   std::vector<Contact> findContactsWith(std::span<const BodyState> states,
-                                        HierarchyCounters* counters, bool withLevers) const;
+                                        HierarchyCounters* counters,
+                                        std::span<BodyState> resolving) const;
   double medianBoundingRadius() const;
 
   CollisionSettings settings_;
