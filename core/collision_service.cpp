@@ -290,26 +290,32 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
       pairs = chunk.allPairs;
     }
     const bool boxTest = on.broadphase, distanceTest = on.relativeDistanceTest;
-    chunk.near.resize(pairs.size());
-    std::size_t nearPairs = 0;
-    for (std::size_t c = 0; c < pairs.size(); ++c) {
-      if (c + 2 * kPrefetchAhead < pairs.size()) {  // bodyB is anywhere in memory
-        const int ahead = pairs[c + 2 * kPrefetchAhead].second;
-        __builtin_prefetch(&s.centers[ahead]);
-        __builtin_prefetch(&s.radii[ahead]);
+    // In blocks, so that the kept list holds only the near pairs (a quarter of the listed ones,
+    // 2 B a body instead of 7 at 10^6 spheres).
+    constexpr std::size_t kBlock = 256;
+    std::array<BodyPair, kBlock> block;
+    for (std::size_t blockBegin = 0; blockBegin < pairs.size(); blockBegin += kBlock) {
+      const std::size_t blockEnd = std::min(pairs.size(), blockBegin + kBlock);
+      std::size_t blockNear = 0;
+      for (std::size_t c = blockBegin; c < blockEnd; ++c) {
+        if (c + 2 * kPrefetchAhead < pairs.size()) {  // bodyB is anywhere in memory
+          const int ahead = pairs[c + 2 * kPrefetchAhead].second;
+          __builtin_prefetch(&s.centers[ahead]);
+          __builtin_prefetch(&s.radii[ahead]);
+        }
+        const auto [i, j] = pairs[c];
+        const Vec3 &ci = s.centers[i], &cj = s.centers[j];
+        const bool box = !boxTest || boxesOverlap(ci, s.radii[i], cj, s.radii[j]);
+        const bool close = !distanceTest || relativeDistanceTest(ci, s.radii[i], cj, s.radii[j]);
+        counters.broadphase.pairsPassed += box;
+        block[blockNear] = pairs[c];
+        blockNear += box & close;
       }
-      const auto [i, j] = pairs[c];
-      const Vec3 &ci = s.centers[i], &cj = s.centers[j];
-      const bool box = !boxTest || boxesOverlap(ci, s.radii[i], cj, s.radii[j]);
-      const bool close = !distanceTest || relativeDistanceTest(ci, s.radii[i], cj, s.radii[j]);
-      counters.broadphase.pairsPassed += box;
-      chunk.near[nearPairs] = pairs[c];
-      nearPairs += box & close;
+      chunk.near.insert(chunk.near.end(), block.begin(), block.begin() + blockNear);
     }
-    chunk.near.resize(nearPairs);
     if (distanceTest) {
       counters.relativeDistance.pairsIn = counters.broadphase.pairsPassed;
-      counters.relativeDistance.pairsPassed = nearPairs;
+      counters.relativeDistance.pairsPassed = chunk.near.size();
     }
     if (withLevers)
       for (const auto& [i, j] : chunk.near) {
