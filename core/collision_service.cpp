@@ -317,10 +317,17 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
       counters.relativeDistance.pairsIn = counters.broadphase.pairsPassed;
       counters.relativeDistance.pairsPassed = chunk.near.size();
     }
-    if (withLevers)
+    // Atomic adds only with other threads: a locked add waits for its cache line, where a plain
+    // one lets the misses overlap.
+    if (withLevers && pool)
       for (const auto& [i, j] : chunk.near) {
         std::atomic_ref<int>(nearCount[i]).fetch_add(1, std::memory_order_relaxed);
         std::atomic_ref<int>(nearCount[j]).fetch_add(1, std::memory_order_relaxed);
+      }
+    else if (withLevers)
+      for (const auto& [i, j] : chunk.near) {
+        ++nearCount[i];
+        ++nearCount[j];
       }
   });
 
