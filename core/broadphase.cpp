@@ -65,8 +65,8 @@ int GridBroadphase::findOrAddCell(std::int64_t x, std::int64_t y, std::int64_t z
   }
 }
 
-void GridBroadphase::build(std::span<const Vec3> centers, std::span<const double> radii,
-                           ThreadPool* pool, BroadphaseStats* stats) {
+void GridBroadphase::build(CenterArray centers, RadiusArray radii, ThreadPool* pool,
+                           BroadphaseStats* stats) {
   assert(centers.size() == radii.size());
   const int n = static_cast<int>(centers.size());
   centers_ = centers;
@@ -229,7 +229,7 @@ double GridBroadphase::buildDense(ThreadPool* pool) {
         ++largeIt;
         continue;
       }
-      const Vec3& c = centers_[i];
+      const Vec3 c = centers_[i];
       const std::int64_t kx = static_cast<std::int64_t>((c.x() - lx) / h);
       const std::int64_t ky = static_cast<std::int64_t>((c.y() - ly) / h);
       const std::int64_t kz = static_cast<std::int64_t>((c.z() - lz) / h);
@@ -357,7 +357,7 @@ BodyPair* GridBroadphase::scanRange(int p, int last, const SortedSphere& sa, int
                                     BodyPair* slot) const {
   for (; p < last; ++p) {
     const int b = sortedId_[p];
-    const Vec3& cb = centers_[b];
+    const Vec3 cb = centers_[b];
     const double reach = (sa.r + radii_[b]) * (1.0 + kBoxSlack);
     const bool overlap = (std::abs(sa.x - cb.x()) <= reach) & (std::abs(sa.y - cb.y()) <= reach) &
                          (std::abs(sa.z - cb.z()) <= reach);
@@ -391,7 +391,7 @@ void GridBroadphase::chunkCandidates(int chunk, std::vector<BodyPair>& out) cons
   };
   for (int p = begin; p < end; ++p) {
     const int a = sortedId_[p];
-    if (p + kAhead < end) __builtin_prefetch(&centers_[sortedId_[p + kAhead]]);
+    if (p + kAhead < end) __builtin_prefetch(centers_.address(sortedId_[p + kAhead]));
     const SortedSphere sa{centers_[a].x(), centers_[a].y(), centers_[a].z(), radii_[a]};
     const int c = sortedCell_[p];
     if (dense_) {

@@ -41,6 +41,52 @@ class ThreadPool;
 
 using BodyPair = std::pair<BodyId, BodyId>;
 
+// A body's bounding sphere [1] in inertial axes, as the collision service keeps it for the
+// pair loop: 32 bytes on a 32-byte boundary, so reading another body's sphere fills one cache
+// line (a centre of 24 bytes and a radius in another array fill 2.4 on average).
+struct alignas(32) InertialSphere {
+  Vec3 center;
+  double radius;
+};
+
+// The broadphase's input, read in place: N centres and N radii, each at a stride (in doubles),
+// from plain arrays or from an array of InertialSphere.
+class CenterArray {
+ public:
+  CenterArray() = default;
+  CenterArray(std::span<const Vec3> centers)
+      : data_(centers.empty() ? nullptr : centers.data()->data()), size_(centers.size()), stride_(3) {}
+  CenterArray(const std::vector<Vec3>& centers) : CenterArray(std::span<const Vec3>(centers)) {}
+  CenterArray(std::span<const InertialSphere> spheres)
+      : data_(spheres.empty() ? nullptr : spheres.data()->center.data()),
+        size_(spheres.size()),
+        stride_(sizeof(InertialSphere) / sizeof(double)) {}
+  std::size_t size() const { return size_; }
+  Eigen::Map<const Vec3> operator[](std::size_t i) const { return Eigen::Map<const Vec3>(address(i)); }
+  const double* address(std::size_t i) const { return data_ + i * stride_; }
+
+ private:
+  const double* data_ = nullptr;
+  std::size_t size_ = 0, stride_ = 3;
+};
+
+class RadiusArray {
+ public:
+  RadiusArray() = default;
+  RadiusArray(std::span<const double> radii) : data_(radii.data()), size_(radii.size()), stride_(1) {}
+  RadiusArray(const std::vector<double>& radii) : RadiusArray(std::span<const double>(radii)) {}
+  RadiusArray(std::span<const InertialSphere> spheres)
+      : data_(spheres.empty() ? nullptr : &spheres.data()->radius),
+        size_(spheres.size()),
+        stride_(sizeof(InertialSphere) / sizeof(double)) {}
+  std::size_t size() const { return size_; }
+  double operator[](std::size_t i) const { return data_[i * stride_]; }
+
+ private:
+  const double* data_ = nullptr;
+  std::size_t size_ = 0, stride_ = 1;
+};
+
 struct BroadphaseStats {
   int largeBodies = 0;     // tested against every body
   std::int64_t cells = 0;  // cells of the dense grid, or occupied cells of the hash table
@@ -88,8 +134,8 @@ class GridBroadphase {
  public:
   // Builds the grid of `centers` and `radii` (same length), on the pool's threads if one is
   // given. Scratch buffers are reused between builds; a build is independent of the previous.
-  void build(std::span<const Vec3> centers, std::span<const double> radii,
-             ThreadPool* pool = nullptr, BroadphaseStats* stats = nullptr);
+  void build(CenterArray centers, RadiusArray radii, ThreadPool* pool = nullptr,
+             BroadphaseStats* stats = nullptr);
   // After build(): the candidates fall into chunkCount() chunks; chunkCandidates(k, out)
   // appends chunk k's to `out` (a < b in each pair; order within a chunk unspecified). Safe
   // to call for different chunks from different threads at once.
@@ -119,8 +165,8 @@ class GridBroadphase {
   BodyPair* scanRange(int first, int last, const SortedSphere& sa, int a, BodyPair* slot) const;
 
   // The input of the last build (spans: the caller keeps them alive until the chunks are done).
-  std::span<const Vec3> centers_;
-  std::span<const double> radii_;
+  CenterArray centers_;
+  RadiusArray radii_;
   double lo_[3] = {0, 0, 0};
   double h_ = 1.0;
   std::int64_t dims_[3] = {0, 0, 0};

@@ -42,8 +42,7 @@ struct CollisionService::Scratch {
     bool atOrigin;  // centred on the c.g.: the inertial centre is the position, no rotation
   };
   std::vector<TypeSphere> typeSpheres;
-  std::vector<Vec3> centers;  // per body: inertial bounding-sphere centre
-  std::vector<double> radii;
+  std::vector<InertialSphere> spheres;  // per body
   PairList pairList;
   int skinBodies = -1;  // the body count `skin` was found for
   double skin = 0.0;    // metres
@@ -175,7 +174,7 @@ ServiceMemory CollisionService::memory() const {
     const Scratch& s = *scratch_;
     m.stepScratch =
         s.typeSpheres.capacity() * sizeof(Scratch::TypeSphere) +
-        s.centers.capacity() * sizeof(Vec3) + s.radii.capacity() * sizeof(double) +
+        s.spheres.capacity() * sizeof(InertialSphere) +
         s.pairList.scratchBytes() + s.chunks.capacity() * sizeof(Scratch::Chunk) +
         s.changedAt.capacity() * sizeof(int) +
         (s.contactsBefore.capacity() + s.parent.capacity() + s.sortStart.capacity()) * sizeof(int) +
@@ -233,18 +232,17 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
     const BoundingSphere& b = shapes_[types_[t].shape]->boundingSphere;
     s.typeSpheres[t] = {b.centerBody, b.radius, b.centerBody.isZero(0.0)};
   }
-  s.centers.resize(static_cast<std::size_t>(n));
-  s.radii.resize(static_cast<std::size_t>(n));
+  s.spheres.resize(static_cast<std::size_t>(n));
   parallel((n + kSphereBlock - 1) / kSphereBlock, [&](int k) {
     const int end = std::min(n, (k + 1) * kSphereBlock);
     for (int i = k * kSphereBlock; i < end; ++i) {
       const Scratch::TypeSphere& t = s.typeSpheres[typeOf_[i]];
       // position + b^T c_body, the inertial centre of the bounding sphere [1].
-      s.centers[i] =
+      s.spheres[i].center =
           t.atOrigin
               ? states[i].positionInertial
               : Vec3(states[i].positionInertial + rotationBodyToInertial(states[i]) * t.centerBody);
-      s.radii[i] = t.radius;
+      s.spheres[i].radius = t.radius;
     }
   });
 
@@ -257,7 +255,8 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
       s.skin = settings_.pairListSkin * medianBoundingRadius();
       s.skinBodies = n;
     }
-    s.pairList.update(s.centers, s.radii, s.skin, pool);
+    s.pairList.update(std::span<const InertialSphere>(s.spheres),
+                      std::span<const InertialSphere>(s.spheres), s.skin, pool);
     chunkCount = s.pairList.chunkCount();
   } else {
     chunkCount = (n + kAllPairsRows - 1) / kAllPairsRows;
@@ -300,13 +299,13 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
       for (std::size_t c = blockBegin; c < blockEnd; ++c) {
         if (c + 2 * kPrefetchAhead < pairs.size()) {  // bodyB is anywhere in memory
           const int ahead = pairs[c + 2 * kPrefetchAhead].second;
-          __builtin_prefetch(&s.centers[ahead]);
-          __builtin_prefetch(&s.radii[ahead]);
+          __builtin_prefetch(&s.spheres[ahead]);
         }
         const auto [i, j] = pairs[c];
-        const Vec3 &ci = s.centers[i], &cj = s.centers[j];
-        const bool box = !boxTest || boxesOverlap(ci, s.radii[i], cj, s.radii[j]);
-        const bool close = !distanceTest || relativeDistanceTest(ci, s.radii[i], cj, s.radii[j]);
+        const InertialSphere &si = s.spheres[i], &sj = s.spheres[j];
+        const bool box = !boxTest || boxesOverlap(si.center, si.radius, sj.center, sj.radius);
+        const bool close =
+            !distanceTest || relativeDistanceTest(si.center, si.radius, sj.center, sj.radius);
         counters.broadphase.pairsPassed += box;
         block[blockNear] = pairs[c];
         blockNear += box & close;
@@ -355,8 +354,11 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
       if (c + kPrefetchAhead < near.size()) {
         const auto [pi, pj] = near[c + kPrefetchAhead];
         for (const BodyState* st : {&states[pi], &states[pj]}) {
-          __builtin_prefetch(st);
-          __builtin_prefetch(reinterpret_cast<const char*>(st) + 64);
+          // A state spans two or three cache lines; the resolution reads its last bytes.
+          const char* bytes = reinterpret_cast<const char*>(st);
+          __builtin_prefetch(bytes);
+          __builtin_prefetch(bytes + 64);
+          __builtin_prefetch(bytes + sizeof(BodyState) - 1);
         }
         __builtin_prefetch(&typeOf_[pj]);
         if (withLevers) __builtin_prefetch(&nearCount[pj]);
@@ -557,8 +559,10 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
         if (sweep == 0 && q + kPrefetchAhead < count) {
           const auto [aheadA, aheadB] = group.bodies[q + kPrefetchAhead];
           for (const BodyState* st : {&states[aheadA], &states[aheadB]}) {
-            __builtin_prefetch(st, 1);
-            __builtin_prefetch(reinterpret_cast<const char*>(st) + 64, 1);
+            const char* bytes = reinterpret_cast<const char*>(st);
+            __builtin_prefetch(bytes, 1);
+            __builtin_prefetch(bytes + 64, 1);
+            __builtin_prefetch(bytes + sizeof(BodyState) - 1, 1);
           }
         }
         if (sweep > 0 && clock < kClockLimit && changedAt[a] <= group.evaluatedAt[q] &&

@@ -22,8 +22,7 @@ void forEach(ThreadPool* pool, int count, F&& fn) {
 
 }  // namespace
 
-bool PairList::holds(std::span<const Vec3> centers, std::span<const double> radii,
-                     ThreadPool* pool) const {
+bool PairList::holds(CenterArray centers, RadiusArray radii, ThreadPool* pool) const {
   const int n = static_cast<int>(centers.size());
   struct Spread {
     double lo[3], hi[3];
@@ -80,8 +79,7 @@ bool PairList::holds(std::span<const Vec3> centers, std::span<const double> radi
   return true;
 }
 
-bool PairList::update(std::span<const Vec3> centers, std::span<const double> radii, double skin,
-                      ThreadPool* pool) {
+bool PairList::update(CenterArray centers, RadiusArray radii, double skin, ThreadPool* pool) {
   assert(centers.size() == radii.size());
   if (pool && pool->threadCount() < 2) pool = nullptr;
   const bool sameBodies = builtOffsets_.size() == centers.size();
@@ -91,16 +89,15 @@ bool PairList::update(std::span<const Vec3> centers, std::span<const double> rad
   return true;
 }
 
-void PairList::rebuild(std::span<const Vec3> centers, std::span<const double> radii,
-                       ThreadPool* pool) {
+void PairList::rebuild(CenterArray centers, RadiusArray radii, ThreadPool* pool) {
   ++rebuilds_;
   const int n = static_cast<int>(centers.size());
   // The build's centres, kept as single-precision offsets from one of them (12 bytes a body
   // instead of 24): holds() allows for their rounding, 2^-24 of the largest offset.
   anchor_ = Vec3::Zero();
-  for (const Vec3& c : centers)
-    if (c.allFinite()) {
-      anchor_ = c;
+  for (int i = 0; i < n; ++i)
+    if (centers[i].allFinite()) {
+      anchor_ = centers[i];
       break;
     }
   builtOffsets_.resize(static_cast<std::size_t>(n));

@@ -33,8 +33,7 @@ class PairList {
   // Makes the list hold for these spheres (ids 0..N-1), rebuilding it if it does not. `skin`:
   // metres of relative motion a list may absorb; 0 rebuilds it every call. Returns true if it
   // was rebuilt.
-  bool update(std::span<const Vec3> centers, std::span<const double> radii, double skin,
-              ThreadPool* pool = nullptr);
+  bool update(CenterArray centers, RadiusArray radii, double skin, ThreadPool* pool = nullptr);
 
   // After update(): the list in chunks, chunk k's pairs in (a, b) order and before chunk
   // k + 1's. Filtered by boxesOverlap at the spheres passed to update(), they are the grid's
@@ -49,8 +48,8 @@ class PairList {
   std::size_t scratchBytes() const;
 
  private:
-  bool holds(std::span<const Vec3> centers, std::span<const double> radii, ThreadPool* pool) const;
-  void rebuild(std::span<const Vec3> centers, std::span<const double> radii, ThreadPool* pool);
+  bool holds(CenterArray centers, RadiusArray radii, ThreadPool* pool) const;
+  void rebuild(CenterArray centers, RadiusArray radii, ThreadPool* pool);
 
   double skin_ = 0.0;
   double builtLargest_ = 0.0;
