@@ -338,6 +338,10 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
   // island of its own: the same evaluations.) Its impulses are put in order in collide().
   const int maxSweeps = settings_.maxSweeps;
   const double restitution = settings_.restitution;
+  // A scene of one body type (the common dispersion case) reads no per-body type: that read
+  // is a cache miss per pair at 10^6 bodies.
+  const bool oneType = types_.size() == 1;
+  const auto typeOf = [&](int body) { return oneType ? BodyType(types_[0]) : types_[typeOf_[body]]; };
   parallel(chunkCount, [&](int k) {
     Scratch::Chunk& chunk = s.chunks[k];
     chunk.contacts.clear();
@@ -360,12 +364,13 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
           __builtin_prefetch(bytes + 64);
           __builtin_prefetch(bytes + sizeof(BodyState) - 1);
         }
-        __builtin_prefetch(&typeOf_[pj]);
+        if (!oneType) __builtin_prefetch(&typeOf_[pj]);
         if (withLevers) __builtin_prefetch(&nearCount[pj]);
       }
       const auto [i, j] = near[c];
-      const Shape& shapeA = *shapes_[types_[typeOf_[i]].shape];
-      const Shape& shapeB = *shapes_[types_[typeOf_[j]].shape];
+      const BodyType typeA = typeOf(i), typeB = typeOf(j);
+      const Shape& shapeA = *shapes_[typeA.shape];
+      const Shape& shapeB = *shapes_[typeB.shape];
       std::optional<ElementContact> element;
       Vec3 fromB;
       Mat3 rotationA = Mat3::Zero(), rotationB = Mat3::Zero();  // b^T, for the lever
@@ -409,7 +414,7 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
       if (!withLevers) continue;
       const Mat3 dcmA = rotationA.transpose(), dcmB = rotationB.transpose();  // b [24]
       const ContactLever& lever = chunk.levers.emplace_back(
-          contactLever(massProperties(i), dcmA, contact.armA, massProperties(j), dcmB,
+          contactLever(masses_[typeA.mass], dcmA, contact.armA, masses_[typeB.mass], dcmB,
                        contact.armB, contact.normalInertial));
       const int index = static_cast<int>(chunk.contacts.size()) - 1;  // within the chunk
       if (nearCount[i] != 1 || nearCount[j] != 1) {
