@@ -67,6 +67,10 @@ struct CollisionService::Scratch {
     std::vector<const ContactLever*> levers;
     std::vector<BodyPair> bodies;
     std::vector<int> evaluatedAt;
+    // The islands as lists of positions in the arrays above, each in contact order: the first
+    // position of each island, each position's next in its island (-1: the last), and the
+    // positions island after island.
+    std::vector<int> islandFirst, islandNext, islandOrder;
     std::vector<AppliedImpulse> impulses;
     int sweeps = 0;
     bool limitReached = false;
@@ -184,6 +188,8 @@ ServiceMemory CollisionService::memory() const {
       m.stepScratch += (g.contacts.capacity() + g.evaluatedAt.capacity()) * sizeof(int) +
                        g.bodies.capacity() * sizeof(BodyPair) +
                        g.levers.capacity() * sizeof(const ContactLever*) +
+                       (g.islandFirst.capacity() + g.islandNext.capacity() +
+                        g.islandOrder.capacity()) * sizeof(int) +
                        g.impulses.capacity() * sizeof(AppliedImpulse);
     for (const Scratch::Chunk& c : s.chunks)
       m.stepScratch +=
@@ -498,12 +504,16 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   // The clustered contacts, grouped by island (the connected sets of the contact graph): the
   // islands share no body, so each one's sweeps are those of the whole loop restricted to it,
   // and different islands run on different threads. Islands are dealt to `groups` groups by
-  // their smallest body id (a function of the contacts alone); each group runs the sweeps over
-  // its contacts in contact order. The islands come from a union-find over the bodies, linked
-  // by index so that a root is its set's smallest id. (Its three passes on the pool took
-  // longer than one serial pass, 0.4 against 0.3 ms for 11,000 contacts.)
+  // their smallest body id (a function of the contacts alone). The islands come from a
+  // union-find over the bodies, linked by index so that a root is its set's smallest id. (Its
+  // three passes on the pool took longer than one serial pass, 0.4 against 0.3 ms for 11,000
+  // contacts.) On one thread with few clustered contacts there is one group and no
+  // union-find: the whole group counts as one island.
   ThreadPool* pool = s.activePool;
   const int groups = pool ? 8 * pool->threadCount() : 1;
+  std::size_t clusteredCount = 0;
+  for (int k = 0; k < chunkCount; ++k) clusteredCount += s.chunks[k].clustered.size();
+  const bool byIsland = groups > 1 || clusteredCount > kIslandSweepsAbove;
   std::vector<int>& parent = s.parent;
   std::vector<int>& changedAt = s.changedAt;  // set to 0 below for the clustered bodies
   if (static_cast<int>(s.groups.size()) < groups) s.groups.resize(static_cast<std::size_t>(groups));
@@ -512,12 +522,25 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
     group.contacts.clear();
     group.levers.clear();
     group.bodies.clear();
+    group.islandFirst.clear();
+    group.islandNext.clear();
   }
   const auto find = [&](int x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];  // path halving
     return x;
   };
-  if (groups > 1) {
+  // While dealing, a root holds -2 - (the position of its island's last contact so far in its
+  // group), so a root is a body whose parent is itself or negative.
+  const auto findRoot = [&](int x) {
+    for (;;) {
+      const int up = parent[x];
+      if (up < 0 || up == x) return x;
+      const int upUp = parent[up];
+      if (upUp < 0 || upUp == up) return up;
+      x = parent[x] = upUp;
+    }
+  };
+  if (byIsland) {
     parent.resize(static_cast<std::size_t>(n));
     for (int k = 0; k < chunkCount; ++k)
       for (int index : s.chunks[k].clustered) {
@@ -536,7 +559,16 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   for (int k = 0; k < chunkCount; ++k)
     for (int index : s.chunks[k].clustered) {
       const Contact& c = report.contacts[index];
-      Scratch::Group& group = s.groups[groups > 1 ? find(c.bodyA) % groups : 0];
+      const int root = byIsland ? findRoot(c.bodyA) : 0;
+      Scratch::Group& group = s.groups[root % groups];
+      const int position = static_cast<int>(group.contacts.size());
+      const int last = !byIsland ? position - 1 : parent[root] < 0 ? -parent[root] - 2 : -1;
+      if (last >= 0)
+        group.islandNext[last] = position;
+      else
+        group.islandFirst.push_back(position);
+      if (byIsland) parent[root] = -position - 2;
+      group.islandNext.push_back(-1);
       group.contacts.push_back(index);
       group.levers.push_back(&s.chunks[k].levers[index - contactsBefore[k]]);
       group.bodies.emplace_back(c.bodyA, c.bodyB);
@@ -547,45 +579,61 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   // find the same S (the same bits: nothing it reads has changed), so a sweep after the first
   // skips it; only contacts next to an impulse are looked at again. Stamps, per group:
   // changedAt[body] = the group's clock at the body's last impulse, evaluatedAt[q] = the clock
-  // when the group's contact q was last evaluated.
+  // when the group's contact q was last evaluated. An island whose sweep applied no impulse
+  // would skip every contact in each later sweep, so the group runs its islands one after the
+  // other, each to the end of its sweeps while its states are in cache: the same evaluations,
+  // in the same order within each island, as the sweeps over all the contacts.
   const auto sweepGroup = [&](int g) {
     Scratch::Group& group = s.groups[g];
     group.impulses.clear();
     group.sweeps = 0;
     group.limitReached = false;
     group.evaluatedAt.assign(group.contacts.size(), 0);
+    std::vector<int>& order = group.islandOrder;
+    order.clear();
+    for (int first : group.islandFirst)
+      for (int q = first; q >= 0; q = group.islandNext[q]) order.push_back(q);
     int clock = 1;
     constexpr int kClockLimit = 0x7fffff00;  // past it (10^9 impulses), every contact every sweep
-    const std::size_t count = group.contacts.size();
-    for (int sweep = 0; sweep < maxSweeps; ++sweep) {
-      bool anyApplied = false;
-      for (std::size_t q = 0; q < count; ++q) {
-        const auto [a, b] = group.bodies[q];
-        if (sweep == 0 && q + kPrefetchAhead < count) {
-          const auto [aheadA, aheadB] = group.bodies[q + kPrefetchAhead];
-          for (const BodyState* st : {&states[aheadA], &states[aheadB]}) {
-            const char* bytes = reinterpret_cast<const char*>(st);
-            __builtin_prefetch(bytes, 1);
-            __builtin_prefetch(bytes + 64, 1);
-            __builtin_prefetch(bytes + sizeof(BodyState) - 1, 1);
+    const std::size_t count = order.size();
+    for (std::size_t begin = 0; begin < count;) {
+      std::size_t end = begin + 1;
+      while (end < count && group.islandNext[order[end - 1]] >= 0) ++end;
+      for (int sweep = 0; sweep < maxSweeps; ++sweep) {
+        bool anyApplied = false;
+        for (std::size_t o = begin; o < end; ++o) {
+          const int q = order[o];
+          const auto [a, b] = group.bodies[q];
+          if (sweep == 0 && o + kPrefetchAhead < count) {
+            const int ahead = order[o + kPrefetchAhead];
+            const auto [aheadA, aheadB] = group.bodies[ahead];
+            for (const BodyState* st : {&states[aheadA], &states[aheadB]}) {
+              const char* bytes = reinterpret_cast<const char*>(st);
+              __builtin_prefetch(bytes, 1);
+              __builtin_prefetch(bytes + 64, 1);
+              __builtin_prefetch(bytes + sizeof(BodyState) - 1, 1);
+            }
+            __builtin_prefetch(&report.contacts[group.contacts[ahead]].normalInertial);
+            __builtin_prefetch(group.levers[ahead]);
           }
+          if (sweep > 0 && clock < kClockLimit && changedAt[a] <= group.evaluatedAt[q] &&
+              changedAt[b] <= group.evaluatedAt[q])
+            continue;
+          group.evaluatedAt[q] = clock;
+          const ContactImpulse r = resolveContactWithLever(
+              states[a], states[b], *group.levers[q],
+              report.contacts[group.contacts[q]].normalInertial, restitution);
+          if (!r.applied) continue;
+          anyApplied = true;
+          if (clock < kClockLimit) ++clock;
+          changedAt[a] = changedAt[b] = clock;
+          group.impulses.push_back({group.contacts[q], a, b, r.approachSpeed, r.impulse, sweep});
         }
-        if (sweep > 0 && clock < kClockLimit && changedAt[a] <= group.evaluatedAt[q] &&
-            changedAt[b] <= group.evaluatedAt[q])
-          continue;
-        group.evaluatedAt[q] = clock;
-        const ContactImpulse r =
-            resolveContactWithLever(states[a], states[b], *group.levers[q],
-                                    report.contacts[group.contacts[q]].normalInertial, restitution);
-        if (!r.applied) continue;
-        anyApplied = true;
-        if (clock < kClockLimit) ++clock;
-        changedAt[a] = changedAt[b] = clock;
-        group.impulses.push_back({group.contacts[q], a, b, r.approachSpeed, r.impulse, sweep});
+        group.sweeps = std::max(group.sweeps, sweep + 1);
+        if (!anyApplied) break;
+        group.limitReached |= sweep + 1 == maxSweeps;
       }
-      group.sweeps = sweep + 1;
-      if (!anyApplied) break;
-      group.limitReached = sweep + 1 == maxSweeps;
+      begin = end;
     }
   };
   if (pool)

@@ -74,6 +74,14 @@ struct CollisionSettings {
   double pairListSkin = 0.5;
 };
 
+// Past this many clustered contacts (contacts of bodies in more than one near pair) a step
+// resolves them island by island even on one thread: their states no longer stay in cache
+// from one sweep over all of them to the next (16,384 contacts touch about 3 MB of states).
+// Below it, one pass over all of them per sweep costs less than finding the islands (72,200
+// spheres on one thread: 9,100 clustered contacts, 0.3 ms a step less). The same results
+// either way.
+inline constexpr std::size_t kIslandSweepsAbove = 16384;
+
 struct CollisionReport {
   std::vector<Contact> contacts;         // every contact found, in resolution order
   std::vector<AppliedImpulse> impulses;  // in the order applied

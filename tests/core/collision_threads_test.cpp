@@ -226,6 +226,34 @@ TEST(CollisionThreads, IsolatedContactsOnThreadsMatchThePlainSweeps) {
   }
 }
 
+// Enough clustered contacts that one thread too resolves them island by island
+// (kIslandSweepsAbove): the same impulses, in the same order, as the plain sweeps.
+TEST(CollisionThreads, IslandByIslandOnOneThreadMatchesThePlainSweeps) {
+  Random rng(5106);
+  const auto ball = makeChainShape(makeSingleSphere(0.1));
+  CollisionService service;
+  std::vector<BodyState> states;
+  const int n = 16000;
+  const double half = 0.5 * std::cbrt(n / 90.0);  // about 3 touching neighbours a body
+  for (int i = 0; i < n; ++i) {
+    service.addBody(ball, testing::solidSphereMass(rng.uniform(0.5, 2.0), 0.1));
+    BodyState st;
+    st.positionInertial = rng.inBox(half);
+    st.velocityInertial = rng.inBall(3.0);
+    states.push_back(st);
+  }
+  const std::vector<Contact> contacts = service.findContacts(states);
+  std::vector<int> degree(states.size(), 0);
+  for (const Contact& c : contacts) {
+    ++degree[c.bodyA];
+    ++degree[c.bodyB];
+  }
+  std::size_t clustered = 0;
+  for (const Contact& c : contacts) clustered += degree[c.bodyA] > 1 || degree[c.bodyB] > 1;
+  ASSERT_GT(clustered, kIslandSweepsAbove);
+  expectThePlainSweeps(service, states, 4, 0.0);
+}
+
 TEST(ThreadPool, RunsEveryTaskOnceAndRethrowsTheLowestFailure) {
   ThreadPool pool(4);
   EXPECT_EQ(pool.threadCount(), 4);
