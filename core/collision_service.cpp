@@ -76,9 +76,10 @@ struct CollisionService::Scratch {
     bool limitReached = false;
   };
   std::vector<Group> groups;
-  std::vector<int> parent, sortStart;
+  std::vector<int> sortStart;
   std::vector<AppliedImpulse> sortedImpulses;
-  // Per body: its near pairs (pass 1 of a collide()), then the impulse sweeps' stamps.
+  // Per body: its near pairs (pass 1 of a collide()), then the union-find's parents, then the
+  // impulse sweeps' stamps.
   std::vector<int> changedAt;
 
   ThreadPool* poolFor(int threads, int spinMicroseconds) {
@@ -181,7 +182,7 @@ ServiceMemory CollisionService::memory() const {
         s.spheres.capacity() * sizeof(InertialSphere) +
         s.pairList.scratchBytes() + s.chunks.capacity() * sizeof(Scratch::Chunk) +
         s.changedAt.capacity() * sizeof(int) +
-        (s.contactsBefore.capacity() + s.parent.capacity() + s.sortStart.capacity()) * sizeof(int) +
+        (s.contactsBefore.capacity() + s.sortStart.capacity()) * sizeof(int) +
         s.sortedImpulses.capacity() * sizeof(AppliedImpulse) +
         s.groups.capacity() * sizeof(Scratch::Group);
     for (const Scratch::Group& g : s.groups)
@@ -514,8 +515,12 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   std::size_t clusteredCount = 0;
   for (int k = 0; k < chunkCount; ++k) clusteredCount += s.chunks[k].clustered.size();
   const bool byIsland = groups > 1 || clusteredCount > kIslandSweepsAbove;
-  std::vector<int>& parent = s.parent;
-  std::vector<int>& changedAt = s.changedAt;  // set to 0 below for the clustered bodies
+  // One array per body serves three stages in turn: pass 1's near-pair counts (read last in
+  // pass 2), the union-find's parents (dealing is their last use), then the sweeps' stamps
+  // (each group sets its bodies' to 0 first: a group holds whole islands, so no two groups
+  // share a body).
+  std::vector<int>& parent = s.changedAt;
+  std::vector<int>& changedAt = s.changedAt;
   if (static_cast<int>(s.groups.size()) < groups) s.groups.resize(static_cast<std::size_t>(groups));
   for (int g = 0; g < groups; ++g) {
     Scratch::Group& group = s.groups[g];
@@ -572,8 +577,6 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
       group.contacts.push_back(index);
       group.levers.push_back(&s.chunks[k].levers[index - contactsBefore[k]]);
       group.bodies.emplace_back(c.bodyA, c.bodyB);
-      changedAt[c.bodyA] = 0;
-      changedAt[c.bodyB] = 0;
     }
   // A contact whose two bodies got no impulse since it was last found not approaching would
   // find the same S (the same bits: nothing it reads has changed), so a sweep after the first
@@ -589,6 +592,7 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
     group.sweeps = 0;
     group.limitReached = false;
     group.evaluatedAt.assign(group.contacts.size(), 0);
+    for (const auto& [a, b] : group.bodies) changedAt[a] = changedAt[b] = 0;
     std::vector<int>& order = group.islandOrder;
     order.clear();
     for (int first : group.islandFirst)
