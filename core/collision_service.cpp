@@ -52,10 +52,15 @@ struct CollisionService::Scratch {
     std::vector<Contact> contacts;
     std::vector<ContactLever> levers;  // per contact, when collide() asks for them
     HierarchyCounters counters;
-    // collide(): the isolated contacts' impulses, and the indices of the other contacts
-    // (within the chunk until collide() adds the contacts of the chunks before).
+    // collide(): the isolated contacts' impulses, and the other contacts (index within the
+    // chunk until collide() adds the contacts of the chunks before; bodies side by side, for
+    // the union-find).
     std::vector<AppliedImpulse> impulses;
-    std::vector<int> clustered;
+    struct Clustered {
+      int index;
+      BodyPair bodies;
+    };
+    std::vector<Clustered> clustered;
     int sweeps = 0;
     bool limitReached = false;
   };
@@ -197,7 +202,7 @@ ServiceMemory CollisionService::memory() const {
           (c.allPairs.capacity() + c.near.capacity()) * sizeof(BodyPair) +
           c.contacts.capacity() * sizeof(Contact) +
           c.levers.capacity() * sizeof(ContactLever) +
-          c.impulses.capacity() * sizeof(AppliedImpulse) + c.clustered.capacity() * sizeof(int);
+          c.impulses.capacity() * sizeof(AppliedImpulse) + c.clustered.capacity() * sizeof(Scratch::Chunk::Clustered);
   }
   return m;
 }
@@ -425,7 +430,7 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
                        contact.armB, contact.normalInertial));
       const int index = static_cast<int>(chunk.contacts.size()) - 1;  // within the chunk
       if (nearCount[i] != 1 || nearCount[j] != 1) {
-        chunk.clustered.push_back(index);
+        chunk.clustered.push_back({index, {i, j}});
         continue;
       }
       int sweep = 0;
@@ -496,7 +501,7 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   for (int k = 0; k < chunkCount; ++k) {
     Scratch::Chunk& chunk = s.chunks[k];
     contactsBefore[k + 1] = contactsBefore[k] + static_cast<int>(chunk.contacts.size());
-    for (int& index : chunk.clustered) index += contactsBefore[k];
+    for (Scratch::Chunk::Clustered& c : chunk.clustered) c.index += contactsBefore[k];
     for (AppliedImpulse& a : chunk.impulses) a.contactIndex += contactsBefore[k];
   }
   const int maxSweeps = settings_.maxSweeps;
@@ -545,26 +550,42 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
       x = parent[x] = upUp;
     }
   };
+  // Each loop fetches the parents of the contact a few ahead (bodyB is anywhere in memory).
+  const auto prefetchParents = [&](const std::vector<Scratch::Chunk::Clustered>& list,
+                                   std::size_t q) {
+    if (q + kPrefetchAhead >= list.size()) return;
+    const auto [a, b] = list[q + kPrefetchAhead].bodies;
+    __builtin_prefetch(&parent[a], 1);
+    __builtin_prefetch(&parent[b], 1);
+  };
   if (byIsland) {
     parent.resize(static_cast<std::size_t>(n));
-    for (int k = 0; k < chunkCount; ++k)
-      for (int index : s.chunks[k].clustered) {
-        const Contact& c = report.contacts[index];
-        parent[c.bodyA] = c.bodyA;
-        parent[c.bodyB] = c.bodyB;
+    for (int k = 0; k < chunkCount; ++k) {
+      const auto& list = s.chunks[k].clustered;
+      for (std::size_t q = 0; q < list.size(); ++q) {
+        prefetchParents(list, q);
+        const auto [a, b] = list[q].bodies;
+        parent[a] = a;
+        parent[b] = b;
       }
-    for (int k = 0; k < chunkCount; ++k)
-      for (int index : s.chunks[k].clustered) {
-        const Contact& c = report.contacts[index];
-        const int ra = find(c.bodyA), rb = find(c.bodyB);
+    }
+    for (int k = 0; k < chunkCount; ++k) {
+      const auto& list = s.chunks[k].clustered;
+      for (std::size_t q = 0; q < list.size(); ++q) {
+        prefetchParents(list, q);
+        const auto [a, b] = list[q].bodies;
+        const int ra = find(a), rb = find(b);
         if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
       }
+    }
   }
   // (bodyA, bodyB) side by side in each group: what the skip test of every sweep reads.
   for (int k = 0; k < chunkCount; ++k)
-    for (int index : s.chunks[k].clustered) {
-      const Contact& c = report.contacts[index];
-      const int root = byIsland ? findRoot(c.bodyA) : 0;
+    for (std::size_t q = 0; q < s.chunks[k].clustered.size(); ++q) {
+      if (byIsland) prefetchParents(s.chunks[k].clustered, q);
+      const auto [index, bodies] = s.chunks[k].clustered[q];
+      const auto [bodyA, bodyB] = bodies;
+      const int root = byIsland ? findRoot(bodyA) : 0;
       Scratch::Group& group = s.groups[root % groups];
       const int position = static_cast<int>(group.contacts.size());
       const int last = !byIsland ? position - 1 : parent[root] < 0 ? -parent[root] - 2 : -1;
@@ -576,7 +597,7 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
       group.islandNext.push_back(-1);
       group.contacts.push_back(index);
       group.levers.push_back(&s.chunks[k].levers[index - contactsBefore[k]]);
-      group.bodies.emplace_back(c.bodyA, c.bodyB);
+      group.bodies.emplace_back(bodyA, bodyB);
     }
   // A contact whose two bodies got no impulse since it was last found not approaching would
   // find the same S (the same bits: nothing it reads has changed), so a sweep after the first
