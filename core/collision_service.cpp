@@ -50,7 +50,8 @@ struct CollisionService::Scratch {
     std::vector<BodyPair> allPairs;  // with the broadphase switched off
     std::vector<BodyPair> near;      // the pairs past the box and relative distance tests
     std::vector<Contact> contacts;
-    std::vector<ContactLever> levers;  // per contact, when collide() asks for them
+    std::vector<ContactLever> levers;  // collide(): per clustered contact (an isolated one's
+                                       // lever lives only while it is resolved)
     HierarchyCounters counters;
     // collide(): the isolated contacts' impulses, and the other contacts (index within the
     // chunk until collide() adds the contacts of the chunks before; bodies side by side, for
@@ -65,7 +66,7 @@ struct CollisionService::Scratch {
     bool limitReached = false;
   };
   std::vector<Chunk> chunks;
-  int chunksUsed = 0;  // by the last findContacts; their levers in order are the contacts'
+  int chunksUsed = 0;  // by the last findContacts
   std::vector<int> contactsBefore;  // per chunk, during collide()
   struct Group {                    // a group of islands of clustered contacts, during collide()
     std::vector<int> contacts;      // indices, increasing
@@ -425,12 +426,13 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
                   fromB + bToA, fromB});
       if (!withLevers) continue;
       const Mat3 dcmA = rotationA.transpose(), dcmB = rotationB.transpose();  // b [24]
-      const ContactLever& lever = chunk.levers.emplace_back(
+      const ContactLever lever =
           contactLever(masses_[typeA.mass], dcmA, contact.armA, masses_[typeB.mass], dcmB,
-                       contact.armB, contact.normalInertial));
+                       contact.armB, contact.normalInertial);
       const int index = static_cast<int>(chunk.contacts.size()) - 1;  // within the chunk
       if (nearCount[i] != 1 || nearCount[j] != 1) {
         chunk.clustered.push_back({index, {i, j}});
+        chunk.levers.push_back(lever);
         continue;
       }
       int sweep = 0;
@@ -596,7 +598,7 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
       if (byIsland) parent[root] = -position - 2;
       group.islandNext.push_back(-1);
       group.contacts.push_back(index);
-      group.levers.push_back(&s.chunks[k].levers[index - contactsBefore[k]]);
+      group.levers.push_back(&s.chunks[k].levers[q]);
       group.bodies.emplace_back(bodyA, bodyB);
     }
   // A contact whose two bodies got no impulse since it was last found not approaching would
@@ -706,16 +708,16 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   for (const AppliedImpulse& a : byContact) report.impulses[start[a.sweep]++] = a;
   if (!limitReached) return report;
 
-  // The bound was reached: say whether something still approaches.
-  for (int k = 0; k < chunkCount && !report.sweepLimitReached; ++k) {
-    const Scratch::Chunk& chunk = s.chunks[k];
-    for (std::size_t q2 = 0; q2 < chunk.contacts.size(); ++q2) {
-      const Contact& c = chunk.contacts[q2];
-      BodyState a = states[c.bodyA], b = states[c.bodyB];
-      if (resolveContactWithLever(a, b, chunk.levers[q2], c.normalInertial, restitution).applied) {
-        report.sweepLimitReached = true;
-        break;
-      }
+  // The bound was reached: say whether something still approaches. The levers are formed
+  // again as pass 2 formed them (the attitudes have not changed): the same bits.
+  for (const Contact& c : report.contacts) {
+    BodyState a = states[c.bodyA], b = states[c.bodyB];
+    const ContactLever lever = contactLever(
+        massProperties(c.bodyA), rotationBodyToInertial(a).transpose(), c.armA,
+        massProperties(c.bodyB), rotationBodyToInertial(b).transpose(), c.armB, c.normalInertial);
+    if (resolveContactWithLever(a, b, lever, c.normalInertial, restitution).applied) {
+      report.sweepLimitReached = true;
+      break;
     }
   }
   return report;
