@@ -28,8 +28,11 @@ struct Cluster {
 // 50 bodies on a 4 x 4 x 4 lattice (the first 50 sites) at 0.19 m spacing: spheres of radius
 // 0.1 and short rods, overlapping each neighbour by about 1 cm, jittered, spinning, and moving
 // into the centre at 1..3 m/s.
-Cluster jammedCluster(Random& rng, double restitution, int maxSweeps) {
-  Cluster c{CollisionService(CollisionSettings{restitution, maxSweeps, {}}), {}};
+Cluster jammedCluster(Random& rng, double restitution, int maxSweeps, int threads = 1) {
+  CollisionSettings settings{restitution, maxSweeps, {}};
+  settings.threads = threads;
+  settings.minBodiesForThreads = 1;  // the island path, even for 50 bodies
+  Cluster c{CollisionService(settings), {}};
   const auto ball = makeChainShape(makeSingleSphere(0.1));
   const auto rod = makeChainShape(testing::rodChain(3, 0.1));
   const Vec3 centre(0.285, 0.285, 0.285);
@@ -79,6 +82,31 @@ TEST(ExtremesCluster, JammedFiftyBodiesEndAndReportTheBoundTruthfully) {
       std::printf("CR %.1f, bound %4d: %zu contacts, %4d sweeps, %5zu impulses, limit %s\n", cr,
                   maxSweeps, r.contacts.size(), r.sweeps, r.impulses.size(),
                   r.sweepLimitReached ? "reached" : "not reached");
+    }
+  }
+}
+
+// On threads the jam is resolved island by island (one island here, in one group): the bound
+// is reached, or not, in the same sweep, with the same impulses and states, as on one thread.
+TEST(ExtremesCluster, JammedClusterOnThreadsEndsAsOnOneThread) {
+  for (int maxSweeps : {1, 3, 1000}) {
+    SCOPED_TRACE(maxSweeps);
+    Random rngOne(52), rngMany(52);
+    Cluster one = jammedCluster(rngOne, 0.5, maxSweeps, 1);
+    Cluster many = jammedCluster(rngMany, 0.5, maxSweeps, 3);
+    const CollisionReport r1 = one.service.collide(one.states);
+    const CollisionReport r3 = many.service.collide(many.states);
+    EXPECT_EQ(r3.sweeps, r1.sweeps);
+    EXPECT_EQ(r3.sweepLimitReached, r1.sweepLimitReached);
+    if (maxSweeps <= 3) EXPECT_TRUE(r3.sweepLimitReached);
+    ASSERT_EQ(r3.impulses.size(), r1.impulses.size());
+    for (std::size_t k = 0; k < r1.impulses.size(); ++k) {
+      EXPECT_EQ(r3.impulses[k].contactIndex, r1.impulses[k].contactIndex);
+      EXPECT_EQ(r3.impulses[k].impulse, r1.impulses[k].impulse);
+    }
+    for (std::size_t i = 0; i < one.states.size(); ++i) {
+      EXPECT_EQ(many.states[i].velocityInertial, one.states[i].velocityInertial) << i;
+      EXPECT_EQ(many.states[i].omegaBody, one.states[i].omegaBody) << i;
     }
   }
 }
