@@ -386,7 +386,7 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
       const Shape& shapeB = *shapes_[typeB.shape];
       std::optional<ElementContact> element;
       Vec3 fromB;
-      Mat3 rotationA = Mat3::Zero(), rotationB = Mat3::Zero();  // b^T, for the lever
+      Mat3 dcmA, dcmB;  // b [24] of each body, for the lever
       if (shapeA.isCentredSphere && shapeB.isCentredSphere) {
         // Two spheres centred on their c.g.s: the orientation test has nothing to add, and the
         // element test [8]-[11] reads neither attitude (one sphere at x = 0 on any axis), so
@@ -397,8 +397,10 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
         if (!element) continue;
         fromB = element->pointFromB;
         if (withLevers) {  // only the lever reads them
-          rotationA = rotationBodyToInertial(states[i]);
-          rotationB = rotationBodyToInertial(states[j]);
+          // b = R^T from the conjugate quaternion: its entries are R's with exact sign flips,
+          // so the same bits as the transpose, without forming R.
+          dcmA = states[i].orientation.conjugate().toRotationMatrix();
+          dcmB = states[j].orientation.conjugate().toRotationMatrix();
         }
       } else {
         Placement a = placeForPrefilters(shapeA, states[i]);
@@ -416,8 +418,8 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
         // Arms [24] from B's placement: exact differences of nearby positions, never of the
         // far-from-origin point (see Contact::armA).
         fromB = element->pointFromB + (b.elementOrigin - states[j].positionInertial);
-        rotationA = a.rotation;
-        rotationB = b.rotation;
+        dcmA = a.rotation.transpose();
+        dcmB = b.rotation.transpose();
       }
       ++counters.element.pairsPassed;
       const Vec3 bToA = states[j].positionInertial - states[i].positionInertial;
@@ -425,7 +427,6 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
           Contact{i, j, element->point, element->normal, element->depth, element->touchingPairs,
                   fromB + bToA, fromB});
       if (!withLevers) continue;
-      const Mat3 dcmA = rotationA.transpose(), dcmB = rotationB.transpose();  // b [24]
       const ContactLever lever =
           contactLever(masses_[typeA.mass], dcmA, contact.armA, masses_[typeB.mass], dcmB,
                        contact.armB, contact.normalInertial);
