@@ -55,14 +55,18 @@ class CenterArray {
  public:
   CenterArray() = default;
   CenterArray(std::span<const Vec3> centers)
-      : data_(centers.empty() ? nullptr : centers.data()->data()), size_(centers.size()), stride_(3) {}
+      : data_(centers.empty() ? nullptr : centers.data()->data()),
+        size_(centers.size()),
+        stride_(3) {}
   CenterArray(const std::vector<Vec3>& centers) : CenterArray(std::span<const Vec3>(centers)) {}
   CenterArray(std::span<const InertialSphere> spheres)
       : data_(spheres.empty() ? nullptr : spheres.data()->center.data()),
         size_(spheres.size()),
         stride_(sizeof(InertialSphere) / sizeof(double)) {}
   std::size_t size() const { return size_; }
-  Eigen::Map<const Vec3> operator[](std::size_t i) const { return Eigen::Map<const Vec3>(address(i)); }
+  Eigen::Map<const Vec3> operator[](std::size_t i) const {
+    return Eigen::Map<const Vec3>(address(i));
+  }
   const double* address(std::size_t i) const { return data_ + i * stride_; }
 
  private:
@@ -73,7 +77,8 @@ class CenterArray {
 class RadiusArray {
  public:
   RadiusArray() = default;
-  RadiusArray(std::span<const double> radii) : data_(radii.data()), size_(radii.size()), stride_(1) {}
+  RadiusArray(std::span<const double> radii)
+      : data_(radii.data()), size_(radii.size()), stride_(1) {}
   RadiusArray(const std::vector<double>& radii) : RadiusArray(std::span<const double>(radii)) {}
   RadiusArray(std::span<const InertialSphere> spheres)
       : data_(spheres.empty() ? nullptr : &spheres.data()->radius),

@@ -203,7 +203,8 @@ ServiceMemory CollisionService::memory() const {
           (c.allPairs.capacity() + c.near.capacity()) * sizeof(BodyPair) +
           c.contacts.capacity() * sizeof(Contact) +
           c.levers.capacity() * sizeof(ContactLever) +
-          c.impulses.capacity() * sizeof(AppliedImpulse) + c.clustered.capacity() * sizeof(Scratch::Chunk::Clustered);
+          c.impulses.capacity() * sizeof(AppliedImpulse) +
+          c.clustered.capacity() * sizeof(Scratch::Chunk::Clustered);
   }
   return m;
 }
@@ -268,8 +269,8 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
       s.skin = settings_.pairListSkin * medianBoundingRadius();
       s.skinBodies = n;
     }
-    s.pairList.update(std::span<const InertialSphere>(s.spheres),
-                      std::span<const InertialSphere>(s.spheres), s.skin, pool);
+    const std::span<const InertialSphere> spheres(s.spheres);
+    s.pairList.update(spheres, spheres, s.skin, pool);
     chunkCount = s.pairList.chunkCount();
   } else {
     chunkCount = (n + kAllPairsRows - 1) / kAllPairsRows;
@@ -354,7 +355,9 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
   // A scene of one body type (the common dispersion case) reads no per-body type: that read
   // is a cache miss per pair at 10^6 bodies.
   const bool oneType = types_.size() == 1;
-  const auto typeOf = [&](int body) { return oneType ? BodyType(types_[0]) : types_[typeOf_[body]]; };
+  const auto typeOf = [&](int body) {
+    return oneType ? BodyType(types_[0]) : types_[typeOf_[body]];
+  };
   parallel(chunkCount, [&](int k) {
     Scratch::Chunk& chunk = s.chunks[k];
     chunk.contacts.clear();
