@@ -227,22 +227,32 @@ TEST(CollisionThreads, IsolatedContactsOnThreadsMatchThePlainSweeps) {
 }
 
 // Enough clustered contacts that one thread too resolves them island by island
-// (kIslandSweepsAbove): the same impulses, in the same order, as the plain sweeps.
-TEST(CollisionThreads, IslandByIslandOnOneThreadMatchesThePlainSweeps) {
+// (kIslandSweepsAbove), in one group, and three threads in 24: to the end or to a bound of 2
+// sweeps, the same impulses, in the same order, as the plain sweeps.
+TEST(CollisionThreads, IslandByIslandMatchesThePlainSweeps) {
   Random rng(5106);
   const auto ball = makeChainShape(makeSingleSphere(0.1));
-  CollisionService service;
+  std::vector<MassProperties> masses;
   std::vector<BodyState> states;
   const int n = 16000;
   const double half = 0.5 * std::cbrt(n / 90.0);  // about 3 touching neighbours a body
   for (int i = 0; i < n; ++i) {
-    service.addBody(ball, testing::solidSphereMass(rng.uniform(0.5, 2.0), 0.1));
+    masses.push_back(testing::solidSphereMass(rng.uniform(0.5, 2.0), 0.1));
     BodyState st;
     st.positionInertial = rng.inBox(half);
     st.velocityInertial = rng.inBall(3.0);
     states.push_back(st);
   }
-  const std::vector<Contact> contacts = service.findContacts(states);
+  const auto islandService = [&](int threads, int maxSweeps) {
+    CollisionSettings settings;
+    settings.threads = threads;
+    settings.minBodiesForThreads = 1;
+    settings.maxSweeps = maxSweeps;
+    CollisionService service(settings);
+    for (const MassProperties& m : masses) service.addBody(ball, m);
+    return service;
+  };
+  const std::vector<Contact> contacts = islandService(1, 1000).findContacts(states);
   std::vector<int> degree(states.size(), 0);
   for (const Contact& c : contacts) {
     ++degree[c.bodyA];
@@ -251,7 +261,14 @@ TEST(CollisionThreads, IslandByIslandOnOneThreadMatchesThePlainSweeps) {
   std::size_t clustered = 0;
   for (const Contact& c : contacts) clustered += degree[c.bodyA] > 1 || degree[c.bodyB] > 1;
   ASSERT_GT(clustered, kIslandSweepsAbove);
-  expectThePlainSweeps(service, states, 4, 0.0);
+  for (int threads : {1, 3})
+    for (int maxSweeps : {2, 1000}) {
+      SCOPED_TRACE(::testing::Message() << threads << " threads, bound " << maxSweeps);
+      CollisionService service = islandService(threads, maxSweeps);
+      expectThePlainSweeps(service, states, std::min(4, maxSweeps), 0.0);
+      std::vector<BodyState> again = states;  // the loop needs 4 or more sweeps: 2 leave some
+      EXPECT_EQ(service.collide(again).sweepLimitReached, maxSweeps == 2);
+    }
 }
 
 TEST(ThreadPool, RunsEveryTaskOnceAndRethrowsTheLowestFailure) {
