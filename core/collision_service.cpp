@@ -28,6 +28,16 @@ constexpr int kSphereBlock = 8192;
 constexpr int kAllPairsRows = 64;
 constexpr std::size_t kPrefetchAhead = 8;  // candidate pairs
 
+// A state's 112 bytes span two or three cache lines: all of them, as the resolution reads its
+// last bytes (the angular rate). kWrite: 1 where the state will be written.
+template <int kWrite>
+void prefetchState(const BodyState& state) {
+  const char* bytes = reinterpret_cast<const char*>(&state);
+  __builtin_prefetch(bytes, kWrite);
+  __builtin_prefetch(bytes + 64, kWrite);
+  __builtin_prefetch(bytes + sizeof(BodyState) - 1, kWrite);
+}
+
 }  // namespace
 
 // A step's buffers, kept between steps so a step of 10^6 bodies allocates nothing once warm,
@@ -36,6 +46,10 @@ constexpr std::size_t kPrefetchAhead = 8;  // candidate pairs
 struct CollisionService::Scratch {
   std::unique_ptr<ThreadPool> pool;
   ThreadPool* activePool = nullptr;  // the pool of the last findContacts, or none
+  struct ClusteredContact {
+    int index;  // into the contacts
+    BodyPair bodies;
+  };
   struct TypeSphere {  // each BodyType's bounding sphere, as the per-body loop needs it
     Vec3 centerBody;
     double radius;
@@ -57,11 +71,7 @@ struct CollisionService::Scratch {
     // chunk until collide() adds the contacts of the chunks before; bodies side by side, for
     // the union-find).
     std::vector<AppliedImpulse> impulses;
-    struct Clustered {
-      int index;
-      BodyPair bodies;
-    };
-    std::vector<Clustered> clustered;
+    std::vector<ClusteredContact> clustered;
     int sweeps = 0;
     bool limitReached = false;
   };
@@ -69,9 +79,9 @@ struct CollisionService::Scratch {
   int chunksUsed = 0;  // by the last findContacts
   std::vector<int> contactsBefore;  // per chunk, during collide()
   struct Group {                    // a group of islands of clustered contacts, during collide()
-    std::vector<int> contacts;      // indices, increasing
+    // In contact order; (bodyA, bodyB) side by side is what the skip test of every sweep reads.
+    std::vector<ClusteredContact> contacts;
     std::vector<const ContactLever*> levers;
-    std::vector<BodyPair> bodies;
     std::vector<int> evaluatedAt;
     // The islands as lists of positions in the arrays above, each in contact order: the first
     // position of each island, each position's next in its island (-1: the last), and the
@@ -192,8 +202,8 @@ ServiceMemory CollisionService::memory() const {
         s.sortedImpulses.capacity() * sizeof(AppliedImpulse) +
         s.groups.capacity() * sizeof(Scratch::Group);
     for (const Scratch::Group& g : s.groups)
-      m.stepScratch += (g.contacts.capacity() + g.evaluatedAt.capacity()) * sizeof(int) +
-                       g.bodies.capacity() * sizeof(BodyPair) +
+      m.stepScratch += g.contacts.capacity() * sizeof(Scratch::ClusteredContact) +
+                       g.evaluatedAt.capacity() * sizeof(int) +
                        g.levers.capacity() * sizeof(const ContactLever*) +
                        (g.islandFirst.capacity() + g.islandNext.capacity() +
                         g.islandOrder.capacity()) * sizeof(int) +
@@ -204,7 +214,7 @@ ServiceMemory CollisionService::memory() const {
           c.contacts.capacity() * sizeof(Contact) +
           c.levers.capacity() * sizeof(ContactLever) +
           c.impulses.capacity() * sizeof(AppliedImpulse) +
-          c.clustered.capacity() * sizeof(Scratch::Chunk::Clustered);
+          c.clustered.capacity() * sizeof(Scratch::ClusteredContact);
   }
   return m;
 }
@@ -373,13 +383,8 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
       // are fetched while this one is tested (a cache miss each otherwise).
       if (c + kPrefetchAhead < near.size()) {
         const auto [pi, pj] = near[c + kPrefetchAhead];
-        for (const BodyState* st : {&states[pi], &states[pj]}) {
-          // A state spans two or three cache lines; the resolution reads its last bytes.
-          const char* bytes = reinterpret_cast<const char*>(st);
-          __builtin_prefetch(bytes);
-          __builtin_prefetch(bytes + 64);
-          __builtin_prefetch(bytes + sizeof(BodyState) - 1);
-        }
+        prefetchState<0>(states[pi]);
+        prefetchState<0>(states[pj]);
         if (!oneType) __builtin_prefetch(&typeOf_[pj]);
         if (withLevers) __builtin_prefetch(&nearCount[pj]);
       }
@@ -507,7 +512,7 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   for (int k = 0; k < chunkCount; ++k) {
     Scratch::Chunk& chunk = s.chunks[k];
     contactsBefore[k + 1] = contactsBefore[k] + static_cast<int>(chunk.contacts.size());
-    for (Scratch::Chunk::Clustered& c : chunk.clustered) c.index += contactsBefore[k];
+    for (Scratch::ClusteredContact& c : chunk.clustered) c.index += contactsBefore[k];
     for (AppliedImpulse& a : chunk.impulses) a.contactIndex += contactsBefore[k];
   }
   const int maxSweeps = settings_.maxSweeps;
@@ -537,16 +542,11 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
     Scratch::Group& group = s.groups[g];
     group.contacts.clear();
     group.levers.clear();
-    group.bodies.clear();
     group.islandFirst.clear();
     group.islandNext.clear();
   }
-  const auto find = [&](int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];  // path halving
-    return x;
-  };
-  // While dealing, a root holds -2 - (the position of its island's last contact so far in its
-  // group), so a root is a body whose parent is itself or negative.
+  // Path halving. While dealing, a root holds -2 - (the position of its island's last contact
+  // so far in its group), so a root is a body whose parent is itself or negative.
   const auto findRoot = [&](int x) {
     for (;;) {
       const int up = parent[x];
@@ -557,7 +557,7 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
     }
   };
   // Each loop fetches the parents of the contact a few ahead (bodyB is anywhere in memory).
-  const auto prefetchParents = [&](const std::vector<Scratch::Chunk::Clustered>& list,
+  const auto prefetchParents = [&](const std::vector<Scratch::ClusteredContact>& list,
                                    std::size_t q) {
     if (q + kPrefetchAhead >= list.size()) return;
     const auto [a, b] = list[q + kPrefetchAhead].bodies;
@@ -580,18 +580,16 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
       for (std::size_t q = 0; q < list.size(); ++q) {
         prefetchParents(list, q);
         const auto [a, b] = list[q].bodies;
-        const int ra = find(a), rb = find(b);
+        const int ra = findRoot(a), rb = findRoot(b);
         if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
       }
     }
   }
-  // (bodyA, bodyB) side by side in each group: what the skip test of every sweep reads.
   for (int k = 0; k < chunkCount; ++k)
     for (std::size_t q = 0; q < s.chunks[k].clustered.size(); ++q) {
       if (byIsland) prefetchParents(s.chunks[k].clustered, q);
-      const auto [index, bodies] = s.chunks[k].clustered[q];
-      const auto [bodyA, bodyB] = bodies;
-      const int root = byIsland ? findRoot(bodyA) : 0;
+      const Scratch::ClusteredContact& contact = s.chunks[k].clustered[q];
+      const int root = byIsland ? findRoot(contact.bodies.first) : 0;
       Scratch::Group& group = s.groups[root % groups];
       const int position = static_cast<int>(group.contacts.size());
       const int last = !byIsland ? position - 1 : parent[root] < 0 ? -parent[root] - 2 : -1;
@@ -601,9 +599,8 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
         group.islandFirst.push_back(position);
       if (byIsland) parent[root] = -position - 2;
       group.islandNext.push_back(-1);
-      group.contacts.push_back(index);
+      group.contacts.push_back(contact);
       group.levers.push_back(&s.chunks[k].levers[q]);
-      group.bodies.emplace_back(bodyA, bodyB);
     }
   // A contact whose two bodies got no impulse since it was last found not approaching would
   // find the same S (the same bits: nothing it reads has changed), so a sweep after the first
@@ -619,7 +616,8 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
     group.sweeps = 0;
     group.limitReached = false;
     group.evaluatedAt.assign(group.contacts.size(), 0);
-    for (const auto& [a, b] : group.bodies) changedAt[a] = changedAt[b] = 0;
+    for (const Scratch::ClusteredContact& c : group.contacts)
+      changedAt[c.bodies.first] = changedAt[c.bodies.second] = 0;
     std::vector<int>& order = group.islandOrder;
     order.clear();
     for (int first : group.islandFirst)
@@ -634,17 +632,14 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
         bool anyApplied = false;
         for (std::size_t o = begin; o < end; ++o) {
           const int q = order[o];
-          const auto [a, b] = group.bodies[q];
+          const auto [index, bodies] = group.contacts[q];
+          const auto [a, b] = bodies;
           if (sweep == 0 && o + kPrefetchAhead < count) {
             const int ahead = order[o + kPrefetchAhead];
-            const auto [aheadA, aheadB] = group.bodies[ahead];
-            for (const BodyState* st : {&states[aheadA], &states[aheadB]}) {
-              const char* bytes = reinterpret_cast<const char*>(st);
-              __builtin_prefetch(bytes, 1);
-              __builtin_prefetch(bytes + 64, 1);
-              __builtin_prefetch(bytes + sizeof(BodyState) - 1, 1);
-            }
-            __builtin_prefetch(&report.contacts[group.contacts[ahead]].normalInertial);
+            const Scratch::ClusteredContact& next = group.contacts[ahead];
+            prefetchState<1>(states[next.bodies.first]);
+            prefetchState<1>(states[next.bodies.second]);
+            __builtin_prefetch(&report.contacts[next.index].normalInertial);
             __builtin_prefetch(group.levers[ahead]);
           }
           if (sweep > 0 && clock < kClockLimit && changedAt[a] <= group.evaluatedAt[q] &&
@@ -653,12 +648,12 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
           group.evaluatedAt[q] = clock;
           const ContactImpulse r = resolveContactWithLever(
               states[a], states[b], *group.levers[q],
-              report.contacts[group.contacts[q]].normalInertial, restitution);
+              report.contacts[index].normalInertial, restitution);
           if (!r.applied) continue;
           anyApplied = true;
           if (clock < kClockLimit) ++clock;
           changedAt[a] = changedAt[b] = clock;
-          group.impulses.push_back({group.contacts[q], a, b, r.approachSpeed, r.impulse, sweep});
+          group.impulses.push_back({index, a, b, r.approachSpeed, r.impulse, sweep});
         }
         group.sweeps = std::max(group.sweeps, sweep + 1);
         if (!anyApplied) break;
