@@ -8,7 +8,6 @@ add_library(scatter_geometry
   mesh_bounds.cpp
   mesh_profile.cpp
   mesh_topology.cpp
-  orientation_test.cpp
   revolution_profile.cpp
   sphere_chain.cpp
   triangle_mesh.cpp

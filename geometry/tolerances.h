@@ -14,9 +14,10 @@ inline constexpr double kBoundingInflation = 1e-12;
 // as undefined (coincident centres, model.md section 2): R/|R| would carry no digits.
 inline constexpr double kCoincidentCenters = 1e-12;
 
-// Below this squared length of the projected axis n' (model.md [5]), the axes are treated as
-// parallel in the orientation test. sin^2 of the angle: 1e-24 is an angle of 1e-12 rad, where
-// the projected segment is shorter than rounding of the perpendicular offset.
+// Below this sin^2 of the angle between two axes, the canal surface's axis solve treats them as
+// parallel: 1e-24 is an angle of 1e-12 rad, where the projected segment is shorter than
+// rounding of the perpendicular offset. (The orientation test needs no such threshold: it
+// compares model.md [6a]-[6b] in squared form, with no division by L(n').)
 inline constexpr double kParallelAxesSin2 = 1e-24;
 
 // A pair approaches when S [36] exceeds this fraction of its velocity scale (the sum of the

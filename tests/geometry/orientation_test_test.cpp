@@ -4,6 +4,7 @@
 // crossing, T) are tested on purpose, with exactly representable sizes so "touching" is exact.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "geometry/orientation_test.h"
@@ -99,8 +100,8 @@ TEST(OrientationTest, ZeroSeparationPassesForAnyOrientation) {
   EXPECT_TRUE(passes(cylA(Vec3::Zero()), cylB(Vec3::Zero(), -Vec3::UnitX())));  // antiparallel
 }
 
-// Nearly parallel axes on both sides of kParallelAxesSin2: no singular division, the result is
-// continuous across the threshold, and a tilt that brings one end of B into A is seen.
+// Nearly parallel axes, from 1e-15 rad (below any threshold a division-based form would need)
+// to 1e-3: no singular case, and a tilt that brings one end of B into A is seen.
 TEST(OrientationTest, NearlyParallelAxesAreRegular) {
   const double touch = kRadiusA + kRadiusB;
   for (double angle : {1e-15, 1e-13, 1e-12, 1e-11, 1e-9, 1e-6, 1e-3}) {
@@ -115,6 +116,60 @@ TEST(OrientationTest, NearlyParallelAxesAreRegular) {
   // A tilt of 1e-3 over B's half length 2 brings its end 2e-3 closer: a gap of 1e-3 still touches.
   const Vec3 lean(std::cos(1e-3), std::sin(1e-3), 0.0);  // B's end at x = -0.5 is 0.749 off A's axis
   EXPECT_TRUE(passes(cylA(Vec3(-kHalfA, 0, 0)), cylB(Vec3(kHalfB - 0.5, touch + 1e-3, 0), lean)));
+}
+
+// The view of model.md [4]-[6] written the direct way, with the division and square roots the
+// squared form avoids: the signed margins of (6a) and (6b), positive inside. Used as an oracle.
+struct ViewMargins {
+  double axial, radial;
+};
+ViewMargins directView(const CylinderInertial& a, const CylinderInertial& b) {
+  const Vec3 R = a.center - b.center;
+  const double s = R.dot(a.axis);
+  const Vec3 p = s * a.axis - R;
+  const double cosAB = a.axis.dot(b.axis);
+  const Vec3 nPrime = b.axis - cosAB * a.axis;
+  const double n2 = nPrime.squaredNorm();
+  const double axial = a.halfLength + b.halfLength * std::abs(cosAB) + b.radius * std::sqrt(n2) -
+                       std::abs(s);
+  double t = 0.0;
+  if (n2 > 0.0) t = std::clamp(-p.dot(nPrime) / n2, -b.halfLength, b.halfLength);
+  const double radial = a.radius + b.radius - (p + t * nPrime).norm();
+  return {axial, radial};
+}
+
+// The squared, branch-free form agrees with the direct form on every random pair whose margins
+// are not within 1e-9 of zero, with axes at any angle, parallel and nearly parallel included;
+// both verdicts occur often, so a test that always passed or always failed would be caught.
+TEST(OrientationTest, AgreesWithTheDirectFormOverRandomPairs) {
+  testing::Random rng(20261217);
+  int passed = 0, rejected = 0, compared = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const Vec3 axisA = rng.unitVector();
+    Vec3 axisB = rng.unitVector();
+    const int kind = rng.integer(0, 3);
+    if (kind == 1) axisB = rng.integer(0, 1) ? axisA : Vec3(-axisA);  // parallel, antiparallel
+    if (kind == 2) {  // within 1e-14 to 1e-4 rad of A's axis
+      Vec3 u = axisA.cross(rng.unitVector());
+      u.normalize();
+      const double angle = std::pow(10.0, rng.uniform(-14.0, -4.0));
+      axisB = (std::cos(angle) * axisA + std::sin(angle) * u).normalized();
+    }
+    const CylinderInertial a{rng.inBox(2.0), axisA, rng.uniform(0.01, 2.0), rng.uniform(0.01, 1.0)};
+    const CylinderInertial b{rng.inBox(2.0), axisB, rng.uniform(0.01, 2.0), rng.uniform(0.01, 1.0)};
+    const ViewMargins ab = directView(a, b), ba = directView(b, a);
+    const double closest = std::min({std::abs(ab.axial), std::abs(ab.radial), std::abs(ba.axial),
+                                     std::abs(ba.radial)});
+    if (closest < 1e-9) continue;
+    ++compared;
+    const bool expected = ab.axial >= 0 && ab.radial >= 0 && ba.axial >= 0 && ba.radial >= 0;
+    ASSERT_EQ(orientationTest(a, b), expected) << "case " << i;
+    ASSERT_EQ(orientationTestView(a, b), ab.axial >= 0 && ab.radial >= 0) << "case " << i;
+    (expected ? passed : rejected) += 1;
+  }
+  EXPECT_GT(compared, 199000);
+  EXPECT_GT(passed, 20000);
+  EXPECT_GT(rejected, 20000);
 }
 
 // Conservative by construction over random cylinders that share a known point X, many of them
