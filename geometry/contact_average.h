@@ -1,6 +1,7 @@
 // The paper's reduction of several touching element pairs to one contact (model.md section 2,
 // [10]-[11]): the average point, the average normal renormalised (the deepest pair's normal
-// if the normals cancel: shorter than 1e-9 per pair), the largest depth. Shared by the chain
+// if the normals cancel: shorter than 1e-9 per pair), the largest depth. One pair is its own
+// average, as it is. Shared by the chain
 // element test and the canal-against-chain test.
 #pragma once
 
@@ -34,10 +35,18 @@ struct ContactAverage {
   std::optional<ElementContact> finish(const Vec3& origin) const {
     if (count == 0) return std::nullopt;
     ElementContact contact;
-    contact.pointFromB = pointSum / count;
+    if (count == 1) {
+      // The average of one pair is that pair: its normal is already unit, and dividing it by
+      // its own rounded length would only move it by an ulp (and cost a square root and six
+      // divisions in the commonest contact of a large scene, two spheres).
+      contact.pointFromB = pointSum;
+      contact.normal = normalSum;
+    } else {
+      contact.pointFromB = pointSum / count;
+      const double length = normalSum.norm();
+      contact.normal = length > 1e-9 * count ? Vec3(normalSum / length) : deepestNormal;
+    }
     contact.point = origin + contact.pointFromB;
-    const double length = normalSum.norm();
-    contact.normal = length > 1e-9 * count ? Vec3(normalSum / length) : deepestNormal;
     contact.depth = deepest;
     contact.touchingPairs = count;
     return contact;
