@@ -394,22 +394,18 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
       const Shape& shapeB = *shapes_[typeB.shape];
       std::optional<ElementContact> element;
       Vec3 fromB;
-      Mat3 dcmA, dcmB;  // b [24] of each body, for the lever
-      if (shapeA.isCentredSphere && shapeB.isCentredSphere) {
-        // Two spheres centred on their c.g.s: the orientation test has nothing to add, and the
-        // element test [8]-[11] reads neither attitude (one sphere at x = 0 on any axis), so
-        // the chain test runs on the positions alone, without forming the placements.
+      Mat3 dcmA, dcmB;  // b [24] of each body, for the lever (two centred spheres need none)
+      const bool bothCentredSpheres = shapeA.isCentredSphere && shapeB.isCentredSphere;
+      if (bothCentredSpheres) {
+        // Two spheres centred on their c.g.s: the orientation test has nothing to add, and
+        // neither the element test [8]-[11] (one sphere at x = 0 on any axis) nor the lever
+        // (q = 0, centredSpheresLever) reads an attitude, so this runs on the positions alone,
+        // without forming the placements.
         ++counters.element.pairsIn;
         element = chainContact({&shapeA.chain, states[i].positionInertial, Vec3::UnitX()},
                                {&shapeB.chain, states[j].positionInertial, Vec3::UnitX()});
         if (!element) continue;
         fromB = element->pointFromB;
-        if (withLevers) {  // only the lever reads them
-          // b = R^T from the conjugate quaternion: its entries are R's with exact sign flips,
-          // so the same bits as the transpose, without forming R.
-          dcmA = states[i].orientation.conjugate().toRotationMatrix();
-          dcmB = states[j].orientation.conjugate().toRotationMatrix();
-        }
       } else {
         Placement a = placeForPrefilters(shapeA, states[i]);
         Placement b = placeForPrefilters(shapeB, states[j]);
@@ -436,8 +432,11 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
                   fromB + bToA, fromB});
       if (!withLevers) continue;
       const ContactLever lever =
-          contactLever(masses_[typeA.mass], dcmA, contact.armA, masses_[typeB.mass], dcmB,
-                       contact.armB, contact.normalInertial);
+          bothCentredSpheres
+              ? centredSpheresLever(masses_[typeA.mass], contact.armA, masses_[typeB.mass],
+                                    contact.armB)
+              : contactLever(masses_[typeA.mass], dcmA, contact.armA, masses_[typeB.mass], dcmB,
+                             contact.armB, contact.normalInertial);
       const int index = static_cast<int>(chunk.contacts.size()) - 1;  // within the chunk
       if (nearCount[i] != 1 || nearCount[j] != 1) {
         chunk.clustered.push_back({index, {i, j}});
@@ -474,6 +473,19 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
   s.chunksUsed = chunkCount;
   if (countersOut) *countersOut = counters;
   return contacts;
+}
+
+ContactLever CollisionService::contactLeverOf(const Contact& contact,
+                                              std::span<const BodyState> states) const {
+  const MassProperties& massA = massProperties(contact.bodyA);
+  const MassProperties& massB = massProperties(contact.bodyB);
+  if (shape(contact.bodyA).isCentredSphere && shape(contact.bodyB).isCentredSphere)
+    return centredSpheresLever(massA, contact.armA, massB, contact.armB);
+  // b = R^T of each body [24], as pass 2 takes it from the placements.
+  return contactLever(massA, rotationBodyToInertial(states[contact.bodyA]).transpose(),
+                      contact.armA, massB,
+                      rotationBodyToInertial(states[contact.bodyB]).transpose(), contact.armB,
+                      contact.normalInertial);
 }
 
 double CollisionService::medianBoundingRadius() const {
@@ -711,9 +723,7 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   // again as pass 2 formed them (the attitudes have not changed): the same bits.
   for (const Contact& c : report.contacts) {
     BodyState a = states[c.bodyA], b = states[c.bodyB];
-    const ContactLever lever = contactLever(
-        massProperties(c.bodyA), rotationBodyToInertial(a).transpose(), c.armA,
-        massProperties(c.bodyB), rotationBodyToInertial(b).transpose(), c.armB, c.normalInertial);
+    const ContactLever lever = contactLeverOf(c, states);
     if (resolveContactWithLever(a, b, lever, c.normalInertial, restitution).applied) {
       report.sweepLimitReached = true;
       break;

@@ -18,6 +18,7 @@
 
 #include "core/body_state.h"
 #include "core/contact.h"
+#include "core/impulse.h"
 #include "core/mass_properties.h"
 #include "core/shape.h"
 
@@ -137,6 +138,12 @@ class CollisionService {
   // service (several services may run at once).
   std::vector<Contact> findContacts(std::span<const BodyState> states,
                                     HierarchyCounters* counters = nullptr) const;
+
+  // The lever ([24], [35]-[36]) of a contact this service found, as its resolution loop forms
+  // it: centredSpheresLever for two centred spheres, else contactLever from the attitudes in
+  // `states` (which the resolution does not change). For a host that applies impulses to the
+  // service's contacts itself, and for tests that replay the loop.
+  ContactLever contactLeverOf(const Contact& contact, std::span<const BodyState> states) const;
 
   // Finds the contacts and resolves them, updating velocities and angular rates in `states`.
   CollisionReport collide(std::span<BodyState> states);

@@ -90,6 +90,21 @@ inline ContactLever contactLever(const MassProperties& massA, const Mat3& dcmA,
   return l;
 }
 
+// Two spheres centred on their c.g.s (Shape::isCentredSphere): the contact point lies on the
+// line of centres [10] and n along it [11], so r x n = 0 and q = 0 exactly [24]. The rounded
+// cross product of contactLever would leave a torque of round-off, and forming it reads both
+// attitudes. The arm lengths stay: the approach threshold's velocity scale reads them.
+inline ContactLever centredSpheresLever(const MassProperties& massA, const Vec3& armInertialA,
+                                        const MassProperties& massB, const Vec3& armInertialB) {
+  ContactLever l;
+  l.inverseMassA = massA.inverseMass;
+  l.inverseMassB = massB.inverseMass;
+  l.effectiveInverseMass = l.inverseMassA + l.inverseMassB;  // q.J q = 0 for both [36]
+  l.armLengthA = armInertialA.norm();
+  l.armLengthB = armInertialB.norm();
+  return l;
+}
+
 struct ContactImpulse {
   double approachSpeed = 0.0;  // S before the impulse, m/s
   double impulse = 0.0;        // G, N s (0 when not approaching)

@@ -296,6 +296,26 @@ TEST(CollisionService, ClusterResolutionConservesMomentumAndEnergy) {
   EXPECT_TRUE(again.impulses.empty());
 }
 
+// Centred spheres strike each other through their centres: q = 0 exactly [24], so a crowded
+// cluster of non-spinning spheres, each with an arbitrary (turned, asymmetric) inertia tensor
+// and attitude, leaves every one of them without spin, to the bit. The rounded r x n of the
+// general lever would give each a spin of round-off.
+TEST(CollisionService, CentredSpheresStrikeWithoutTorque) {
+  Random rng(77);
+  CollisionService service(CollisionSettings{1.0, 100000, {}});
+  std::vector<BodyState> states;
+  for (int i = 0; i < 150; ++i) {
+    service.addBody(sphereShape(i % 2 ? 0.15 : 0.1), testing::randomMass(rng));
+    BodyState b = testing::randomState(rng, 0.8);
+    b.omegaBody = Vec3::Zero();
+    states.push_back(b);
+  }
+  const CollisionReport r = service.collide(states);
+  ASSERT_GT(r.impulses.size(), 50u);
+  for (std::size_t i = 0; i < states.size(); ++i)
+    ASSERT_EQ(states[i].omegaBody, Vec3::Zero()) << i;
+}
+
 // Bodies 1e7 m from the origin: the same contact (relative to the offset) and the same
 // velocities after it as at the origin, to the precision positions have there (ulp(1e7) is
 // 2^-29 m, about 2e-9 m). The relative placement is a multiple of that ulp, so both scenes are

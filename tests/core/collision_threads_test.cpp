@@ -163,20 +163,16 @@ void expectThePlainSweeps(CollisionService& service, std::vector<BodyState> stat
   ASSERT_GE(isolated, minIsolatedShare * static_cast<double>(report.contacts.size()));
   ASSERT_LT(isolated, static_cast<int>(report.contacts.size()));  // some clustered ones too
   std::vector<AppliedImpulse> applied;
-  std::vector<Mat3> dcmA, dcmB;
-  for (const Contact& c : report.contacts) {
-    dcmA.push_back(rotationBodyToInertial(plain[c.bodyA]).transpose());
-    dcmB.push_back(rotationBodyToInertial(plain[c.bodyB]).transpose());
-  }
+  std::vector<ContactLever> levers;  // the attitudes do not change in the loop
+  for (const Contact& c : report.contacts) levers.push_back(service.contactLeverOf(c, plain));
   int sweeps = 0;
   for (int sweep = 0; sweep < service.settings().maxSweeps; ++sweep) {
     bool any = false;
     for (std::size_t k = 0; k < report.contacts.size(); ++k) {
       const Contact& c = report.contacts[k];
-      const ContactImpulse r = resolveContactAtArms(
-          plain[c.bodyA], service.massProperties(c.bodyA), dcmA[k], plain[c.bodyB],
-          service.massProperties(c.bodyB), dcmB[k], c.armA, c.armB, c.normalInertial,
-          service.settings().restitution);
+      const ContactImpulse r = resolveContactWithLever(plain[c.bodyA], plain[c.bodyB], levers[k],
+                                                       c.normalInertial,
+                                                       service.settings().restitution);
       if (!r.applied) continue;
       any = true;
       applied.push_back({static_cast<int>(k), c.bodyA, c.bodyB, r.approachSpeed, r.impulse, sweep});

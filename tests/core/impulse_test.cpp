@@ -215,6 +215,66 @@ TEST(ImpulseInvariants, RandomSpinningAsymmetricBodies) {
   }
 }
 
+// Two spheres centred on their c.g.s, touching on the line of centres [10]-[11]: r x n = 0, so
+// q = 0 exactly [24] (centredSpheresLever). Against the general lever, whose rounded r x n is
+// round-off: the same impulse to round-off, and the spins are left bit for bit (any inertia
+// tensor, any attitude, any spin); momentum and, for CR = 1, energy are conserved.
+TEST(ImpulseInvariants, CentredSpheresLeverHasNoTorqueAndMatchesTheGeneralLever) {
+  Random rng(2026);
+  for (double cr : {0.0, 0.6, 1.0}) {
+    SCOPED_TRACE(cr);
+    for (int i = 0; i < 2000; ++i) {
+      const MassProperties ma = testing::randomMass(rng), mb = testing::randomMass(rng);
+      BodyState a = testing::randomState(rng, 3.0), b = testing::randomState(rng, 3.0);
+      const double rhoA = rng.uniform(0.01, 1.0), rhoB = rng.uniform(0.01, 1.0);
+      b.positionInertial = a.positionInertial + rng.unitVector() * ((rhoA + rhoB) * rng.uniform(0.9, 1.0));
+      const Vec3 separation = a.positionInertial - b.positionInertial;  // R [8]
+      const Vec3 normal = separation / separation.norm();               // [11], B towards A
+      const double depth = rhoA + rhoB - separation.norm();
+      const Vec3 armB = (rhoB - 0.5 * depth) * normal;                  // [10], from B's c.g.
+      const Vec3 armA = armB - separation;
+      if (normal.dot(a.velocityInertial - b.velocityInertial) >= 0.0) a.velocityInertial *= -1.0;
+      if (normal.dot(a.velocityInertial - b.velocityInertial) > -1e-3) continue;
+
+      const ContactLever general = contactLever(ma, dcmOf(a), armA, mb, dcmOf(b), armB, normal);
+      const ContactLever centred = centredSpheresLever(ma, armA, mb, armB);
+      // Round-off only, of the lengths the arms were formed from (r_A = r_B - R).
+      const double armScale = separation.norm() + armB.norm();
+      ASSERT_LE(general.armA.norm(), 1e-14 * armScale) << i;
+      ASSERT_LE(general.armB.norm(), 1e-14 * armScale) << i;
+      EXPECT_EQ(centred.armA, Vec3::Zero());
+      EXPECT_EQ(centred.jqB, Vec3::Zero());
+      EXPECT_EQ(centred.armLengthA, general.armLengthA);
+
+      BodyState ga = a, gb = b, ca = a, cb = b;
+      const ContactImpulse g = resolveContactWithLever(ga, gb, general, normal, cr);
+      const ContactImpulse c = resolveContactWithLever(ca, cb, centred, normal, cr);
+      ASSERT_TRUE(c.applied && g.applied) << i;
+      // The general S [33] has q.w of round-off in it: |q| |w| at most.
+      const double spinTerm = 1e-14 * armScale * (a.omegaBody.norm() + b.omegaBody.norm());
+      ASSERT_NEAR(c.impulse, g.impulse,
+                  1e-13 * g.impulse + (1 + cr) * spinTerm / centred.effectiveInverseMass)
+          << i;
+      ASSERT_EQ(ca.omegaBody, a.omegaBody) << i;  // no torque, to the bit
+      ASSERT_EQ(cb.omegaBody, b.omegaBody) << i;
+      const Vec3 pBefore = ma.mass * a.velocityInertial + mb.mass * b.velocityInertial;
+      const Vec3 pAfter = ma.mass * ca.velocityInertial + mb.mass * cb.velocityInertial;
+      ASSERT_LE((pAfter - pBefore).norm(),
+                1e-13 * (ma.mass * a.velocityInertial.norm() + mb.mass * b.velocityInertial.norm()))
+          << i;
+      const double closingBefore = normal.dot(a.velocityInertial - b.velocityInertial);
+      const double closingAfter = normal.dot(ca.velocityInertial - cb.velocityInertial);
+      ASSERT_NEAR(closingAfter, -cr * closingBefore,
+                  1e-12 * (a.velocityInertial.norm() + b.velocityInertial.norm()))
+          << i;
+      if (cr == 1.0) {
+        const double before = kineticEnergy(a, ma) + kineticEnergy(b, mb);
+        ASSERT_NEAR(kineticEnergy(ca, ma) + kineticEnergy(cb, mb), before, 1e-12 * before) << i;
+      }
+    }
+  }
+}
+
 bool sameBits(const BodyState& x, const BodyState& y) {
   auto same = [](const double* u, const double* v, int n) { return std::memcmp(u, v, n * sizeof(double)) == 0; };
   return same(x.positionInertial.data(), y.positionInertial.data(), 3) &&
