@@ -3,6 +3,7 @@
 // random spinning, arbitrarily oriented bodies with full asymmetric inertia tensors.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -308,6 +309,39 @@ TEST(ImpulseInvariants, NoImpulseWhenNotApproaching) {
   BodyState ra = at(Vec3(0, 0.5, 0), Vec3::Zero()), rb = at(Vec3(0, -0.5, 0), Vec3::Zero());
   EXPECT_FALSE(resolve(ra, m, rb, m, Vec3::Zero(), Vec3::UnitY(), 1.0).applied);
   EXPECT_TRUE(ra.velocityInertial.allFinite());
+}
+
+// The approach threshold of [36]: an impulse only where S > kApproachSpeed (|u_A| + |u_B| +
+// |w_A| |r_A| + |w_B| |r_B|), 2-norms. S is set to f times that threshold, from half of it to
+// three times it, with 0.1% either side of it: the decision is the rule's every time.
+TEST(ImpulseInvariants, ApproachThresholdIsTheTwoNormRule) {
+  Random rng(1212);
+  int applied = 0, refused = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const MassProperties ma = testing::randomMass(rng), mb = testing::randomMass(rng);
+    BodyState a = testing::randomState(rng, 3.0), b = testing::randomState(rng, 3.0);
+    const Vec3 normal = rng.unitVector(), armA = rng.inBall(1.0), armB = rng.inBall(1.0);
+    const ContactLever lever = contactLever(ma, dcmOf(a), armA, mb, dcmOf(b), armB, normal);
+    auto speedOf = [&](const BodyState& x, const BodyState& y) {
+      return approachSpeed(-normal, x.velocityInertial, lever.armA, x.omegaBody, normal,
+                           y.velocityInertial, lever.armB, y.omegaBody);
+    };
+    auto scaleOf = [&](const BodyState& x, const BodyState& y) {
+      return x.velocityInertial.norm() + y.velocityInertial.norm() +
+             x.omegaBody.norm() * lever.armLengthA + y.omegaBody.norm() * lever.armLengthB;
+    };
+    const double f = std::array{0.5, 0.999, 1.001, 1.2, 1.5, 1.7, 1.8, 3.0}[i % 8];
+    for (int k = 0; k < 3; ++k)  // S is linear in b's velocity along n; the scale hardly moves
+      b.velocityInertial += (f * 1e-12 * scaleOf(a, b) - speedOf(a, b)) * normal;
+    const double s = speedOf(a, b);
+    const bool expected = s > 0.0 && s > 1e-12 * scaleOf(a, b);
+    BodyState ra = a, rb = b;
+    const ContactImpulse r = resolveContactWithLever(ra, rb, lever, normal, 0.5);
+    ASSERT_EQ(r.applied, expected) << i << " f " << f << " S / threshold " << s / (1e-12 * scaleOf(a, b));
+    (expected ? applied : refused) += 1;
+  }
+  EXPECT_GT(applied, 1500);
+  EXPECT_GT(refused, 500);
 }
 
 // [24] and [33]: q = b (r x n), and S computed from q and w equals -n.(v_A - v_B).
