@@ -60,7 +60,10 @@ struct CollisionService::Scratch {
   PairList pairList;
   int skinBodies = -1;  // the body count `skin` was found for
   double skin = 0.0;    // metres
-  struct Chunk {
+  // Each chunk and each group is written by one thread at a time, and the next one by another:
+  // a cache line of their own each, or every push_back and counter of one would take the line
+  // from the other core.
+  struct alignas(64) Chunk {
     std::vector<BodyPair> allPairs;  // with the broadphase switched off
     std::vector<BodyPair> near;      // the pairs past the box and relative distance tests
     std::vector<Contact> contacts;
@@ -78,7 +81,7 @@ struct CollisionService::Scratch {
   std::vector<Chunk> chunks;
   int chunksUsed = 0;  // by the last findContacts
   std::vector<int> contactsBefore;  // per chunk, during collide()
-  struct Group {                    // a group of islands of clustered contacts, during collide()
+  struct alignas(64) Group {  // a group of islands of clustered contacts, during collide()
     // In contact order; (bodyA, bodyB) side by side is what the skip test of every sweep reads.
     std::vector<ClusteredContact> contacts;
     std::vector<const ContactLever*> levers;
