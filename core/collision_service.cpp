@@ -233,7 +233,8 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
 
 std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyState> states,
                                                         HierarchyCounters* countersOut,
-                                                        std::span<BodyState> resolving) const {
+                                                        std::span<BodyState> resolving,
+                                                        bool join) const {
   const int n = bodyCount();
   if (static_cast<int>(states.size()) != n)
     throw std::invalid_argument("findContacts: one state per registered body expected");
@@ -467,15 +468,20 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
     contactCount += s.chunks[k].contacts.size();
   }
   counters.broadphase.pairsIn = static_cast<std::uint64_t>(n) * (n > 0 ? n - 1 : 0) / 2;
-  // Joined on this thread: in parallel (into a zero-filled vector) it took longer (0.5-0.6
-  // against 0.3-0.4 ms for 17,500 contacts).
-  std::vector<Contact> contacts;
-  contacts.reserve(contactCount);
-  for (int k = 0; k < chunkCount; ++k)
-    contacts.insert(contacts.end(), s.chunks[k].contacts.begin(), s.chunks[k].contacts.end());
   s.chunksUsed = chunkCount;
   if (countersOut) *countersOut = counters;
+  std::vector<Contact> contacts;
+  if (join) joinChunkContacts(s, contacts, contactCount);
   return contacts;
+}
+
+// Joined by one thread: in parallel (into a zero-filled vector) it took longer (0.5-0.6
+// against 0.3-0.4 ms for 17,500 contacts).
+void CollisionService::joinChunkContacts(const Scratch& s, std::vector<Contact>& contacts,
+                                         std::size_t count) {
+  contacts.reserve(count);
+  for (int k = 0; k < s.chunksUsed; ++k)
+    contacts.insert(contacts.end(), s.chunks[k].contacts.begin(), s.chunks[k].contacts.end());
 }
 
 ContactLever CollisionService::contactLeverOf(const Contact& contact,
@@ -509,9 +515,8 @@ double CollisionService::medianBoundingRadius() const {
 
 CollisionReport CollisionService::collide(std::span<BodyState> states) {
   CollisionReport report;
-  report.contacts = findContactsWith(states, &report.counters, states);
+  findContactsWith(states, &report.counters, states, /*join=*/false);
   totals_ += report.counters;
-  if (report.contacts.empty()) return report;
 
   // The resolution loop of [36] is a sequence of sweeps over the contacts in (bodyA, bodyB)
   // order, repeated until none applies an impulse. The isolated contacts (see pass 2 of
@@ -530,6 +535,8 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
     for (Scratch::ClusteredContact& c : chunk.clustered) c.index += contactsBefore[k];
     for (AppliedImpulse& a : chunk.impulses) a.contactIndex += contactsBefore[k];
   }
+  const auto joinedCount = static_cast<std::size_t>(contactsBefore[chunkCount]);
+  if (joinedCount == 0) return report;
   const int maxSweeps = settings_.maxSweeps;
   const double restitution = settings_.restitution;
 
@@ -579,44 +586,59 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
     __builtin_prefetch(&parent[a], 1);
     __builtin_prefetch(&parent[b], 1);
   };
-  if (byIsland) {
-    parent.resize(static_cast<std::size_t>(n));
-    for (int k = 0; k < chunkCount; ++k) {
-      const auto& list = s.chunks[k].clustered;
-      for (std::size_t q = 0; q < list.size(); ++q) {
-        prefetchParents(list, q);
-        const auto [a, b] = list[q].bodies;
-        parent[a] = a;
-        parent[b] = b;
+  const auto dealIslands = [&] {
+    if (byIsland) {
+      parent.resize(static_cast<std::size_t>(n));
+      for (int k = 0; k < chunkCount; ++k) {
+        const auto& list = s.chunks[k].clustered;
+        for (std::size_t q = 0; q < list.size(); ++q) {
+          prefetchParents(list, q);
+          const auto [a, b] = list[q].bodies;
+          parent[a] = a;
+          parent[b] = b;
+        }
+      }
+      for (int k = 0; k < chunkCount; ++k) {
+        const auto& list = s.chunks[k].clustered;
+        for (std::size_t q = 0; q < list.size(); ++q) {
+          prefetchParents(list, q);
+          const auto [a, b] = list[q].bodies;
+          const int ra = findRoot(a), rb = findRoot(b);
+          if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+        }
       }
     }
-    for (int k = 0; k < chunkCount; ++k) {
-      const auto& list = s.chunks[k].clustered;
-      for (std::size_t q = 0; q < list.size(); ++q) {
-        prefetchParents(list, q);
-        const auto [a, b] = list[q].bodies;
-        const int ra = findRoot(a), rb = findRoot(b);
-        if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+    for (int k = 0; k < chunkCount; ++k)
+      for (std::size_t q = 0; q < s.chunks[k].clustered.size(); ++q) {
+        if (byIsland) prefetchParents(s.chunks[k].clustered, q);
+        const Scratch::ClusteredContact& contact = s.chunks[k].clustered[q];
+        const int root = byIsland ? findRoot(contact.bodies.first) : 0;
+        Scratch::Group& group = s.groups[root % groups];
+        const int position = static_cast<int>(group.contacts.size());
+        const int last = !byIsland ? position - 1 : parent[root] < 0 ? -parent[root] - 2 : -1;
+        if (last >= 0)
+          group.islandNext[last] = position;
+        else
+          group.islandFirst.push_back(position);
+        if (byIsland) parent[root] = -position - 2;
+        group.islandNext.push_back(-1);
+        group.contacts.push_back(contact);
+        group.levers.push_back(&s.chunks[k].levers[q]);
       }
-    }
-  }
-  for (int k = 0; k < chunkCount; ++k)
-    for (std::size_t q = 0; q < s.chunks[k].clustered.size(); ++q) {
-      if (byIsland) prefetchParents(s.chunks[k].clustered, q);
-      const Scratch::ClusteredContact& contact = s.chunks[k].clustered[q];
-      const int root = byIsland ? findRoot(contact.bodies.first) : 0;
-      Scratch::Group& group = s.groups[root % groups];
-      const int position = static_cast<int>(group.contacts.size());
-      const int last = !byIsland ? position - 1 : parent[root] < 0 ? -parent[root] - 2 : -1;
-      if (last >= 0)
-        group.islandNext[last] = position;
+  };
+  // The join of the contacts and the union-find read and write nothing in common: with
+  // threads they run side by side (the sweeps below read both).
+  if (pool) {
+    pool->parallelFor(2, [&](int task) {
+      if (task == 0)
+        joinChunkContacts(s, report.contacts, joinedCount);
       else
-        group.islandFirst.push_back(position);
-      if (byIsland) parent[root] = -position - 2;
-      group.islandNext.push_back(-1);
-      group.contacts.push_back(contact);
-      group.levers.push_back(&s.chunks[k].levers[q]);
-    }
+        dealIslands();
+    });
+  } else {
+    joinChunkContacts(s, report.contacts, joinedCount);
+    dealIslands();
+  }
   // A contact whose two bodies got no impulse since it was last found not approaching would
   // find the same S (the same bits: nothing it reads has changed), so a sweep after the first
   // skips it; only contacts next to an impulse are looked at again. Stamps, per group:

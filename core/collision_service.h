@@ -165,10 +165,15 @@ class CollisionService {
   Scratch& scratch() const;
   // findContacts; for collide(), `resolving` is the same states, writable: then each
   // contact's ContactLever is kept in the scratch, and a contact between two bodies that have
-  // no other candidate is resolved on the spot (collide() resolves the rest).
+  // no other candidate is resolved on the spot (collide() resolves the rest). With `join`
+  // false the contacts stay in the chunks and the vector returned is empty (collide() joins
+  // them itself, beside the union-find).
   std::vector<Contact> findContactsWith(std::span<const BodyState> states,
                                         HierarchyCounters* counters,
-                                        std::span<BodyState> resolving) const;
+                                        std::span<BodyState> resolving, bool join = true) const;
+  // The chunks' contacts, in chunk order, appended to `contacts` (`count` of them in all).
+  static void joinChunkContacts(const Scratch& s, std::vector<Contact>& contacts,
+                                std::size_t count);
   double medianBoundingRadius() const;
 
   CollisionSettings settings_;
