@@ -81,9 +81,9 @@ void resolveImpactsNow(CollisionService& service, std::vector<BodyState>& states
     const Separation now = bodySeparation(service, r.bodyA, r.bodyB, states[r.bodyA], states[r.bodyB]);
     if (!(now.distance <= impactDistance(service, r.bodyA, r.bodyB))) continue;
     const Contact& c = now.contact;
-    const ContactImpulse applied =
-        resolveContactWithLever(states[c.bodyA], states[c.bodyB], service.contactLeverOf(c, states),
-                                c.normalInertial, service.settings().restitution);
+    const ContactImpulse applied = resolveContactWithLever(
+        states[c.bodyA], states[c.bodyB], service.contactLeverOf(c, states), c.normalInertial,
+        service.settings().restitution);
     if (!applied.applied) continue;
     report.impulses.push_back({static_cast<int>(report.contacts.size()), c.bodyA, c.bodyB,
                                applied.approachSpeed, applied.impulse, 0});

@@ -1,8 +1,7 @@
 // The paper's reduction of several touching element pairs to one contact (model.md section 2,
 // [10]-[11]): the average point, the average normal renormalised (the deepest pair's normal
 // if the normals cancel: shorter than 1e-9 per pair), the largest depth. One pair is its own
-// average, as it is. Shared by the chain
-// element test and the canal-against-chain test.
+// average, as it is. Shared by the chain element test and the canal-against-chain test.
 #pragma once
 
 #include <optional>
