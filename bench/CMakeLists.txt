@@ -64,6 +64,7 @@ target_compile_options(scatter_time_step_bench PRIVATE ${SCATTER_WARNINGS})
 add_executable(scatter_scale_bench
   poses.cpp
   scale_scene.cpp
+  scale_peers.cpp
   scale_bench.cpp
 )
 target_include_directories(scatter_scale_bench PRIVATE ${PROJECT_SOURCE_DIR})

@@ -4,52 +4,29 @@
 // btCollisionWorld (btDbvtBroadphase; a btCompoundShape of the 12 spheres for a chain), all in
 // one binary, so that ratios are taken in the same run.
 //
-// What a step is, for each:
-// - scatter: CollisionService::collide(): bounding spheres, grid broadphase, relative distance
-//   test [1]-[2], orientation test [3]-[7], element test [8]-[11] and impulse resolution [36].
-// - FCL: every object's transform and AABB set, manager.update(), manager.collide() whose
-//   callback runs scatter's own hierarchy after the AABB test (relative distance test,
-//   orientation test, element test), so FCL is measured as a broadphase in front of the same
-//   narrowphase, at its strongest. No impulses.
-// - Bullet: every object's world transform set, performDiscreteCollisionDetection() (AABB
-//   update, broadphase, Bullet's own sphere and compound narrowphase, contact manifolds). No
-//   impulses. Double-precision Bullet (the -float64 libraries), as scatter is double.
-// Between steps every method moves all bodies between two pose sets a few mm apart (the state
-// copy is outside the timing). Times are wall clock (UseRealTime), as the service's threads
-// work while the main thread waits. per_body: a step's time over N. heap_per_body: the heap
-// growth (glibc mallinfo2) of building the method's world and running one step, over N,
-// without the scene's own states. service_bytes_per_body: what CollisionService::memory()
-// counts (records, interned tables, kept scratch).
+// What a step is for each method: bench/scale_peers.h. Between steps every method moves all
+// bodies between two pose sets a few mm apart (the state copy is outside the timing). Times
+// are wall clock (UseRealTime), as the service's threads work while the main thread waits.
+// per_body: a step's time over N. heap_per_body: the heap growth (glibc mallinfo2) of building
+// the method's world and running one step, over N, without the scene's own states.
+// service_bytes_per_body: what CollisionService::memory() counts (records, interned tables,
+// kept scratch). BM_Paired_Step runs the methods side by side, step by step, for the ratios.
 #include <benchmark/benchmark.h>
-#include <malloc.h>
-
-#include <fcl/fcl.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <vector>
 
-#include "bench/poses.h"
+#include "bench/scale_peers.h"
 #include "bench/scale_scene.h"
 #include "core/collision_service.h"
-#include "core/element_test.h"
 #include "core/host_integrator.h"
-#include "core/placement.h"
-#include "geometry/orientation_test.h"
-#include "geometry/relative_distance_test.h"
-
-#ifdef SCATTER_HAVE_BULLET
-#include <btBulletCollisionCommon.h>
-#endif
 
 namespace scatter::bench {
 namespace {
-
-std::size_t heapInUse() {
-  const struct mallinfo2 m = mallinfo2();
-  return m.uordblks + m.hblkhd;
-}
 
 ScaleBody bodyOf(const benchmark::State& state) { return static_cast<ScaleBody>(state.range(0)); }
 
@@ -60,50 +37,29 @@ void reportStep(benchmark::State& state, int n, std::size_t heapBytes, long cont
   state.counters["contacts"] = static_cast<double>(contacts);
 }
 
-// A service with the scene's bodies, warmed by a step on each pose set (ending on set 0, in
-// `states`): the scratch is sized, and the heap has once held a step's report (the first
-// report of 10^6 spheres, 30 MB of contacts, is mapped fresh, a page fault per 4 kB: 110 ms on
-// the VM, which a host pays once, not every step).
-std::unique_ptr<CollisionService> warmedService(const ScaleScene& scene, int n,
-                                                const CollisionSettings& settings,
-                                                std::vector<BodyState>& states) {
-  auto service = std::make_unique<CollisionService>(settings);
-  service->reserveBodies(n);
-  for (int i = 0; i < n; ++i) service->addBody(scene.shape, scene.mass);
-  states = scene.states[1];
-  service->collide(states);
-  states = scene.states[0];
-  service->collide(states);
-  return service;
+template <class Method>
+void runSteps(benchmark::State& state, Method& method) {
+  int poseSet = 1;
+  for (auto _ : state) {
+    state.PauseTiming();
+    method.pose(poseSet);
+    poseSet ^= 1;
+    state.ResumeTiming();
+    method.step();
+  }
 }
 
 void BM_Step_Scatter(benchmark::State& state) {
   const int n = static_cast<int>(state.range(1));
   const ScaleScene& scene = scaleScene(bodyOf(state), n);
-  const std::size_t heapBefore = heapInUse();
   CollisionSettings settings;
   settings.threads = static_cast<int>(state.range(2));
-  std::vector<BodyState> states;
-  states.reserve(static_cast<std::size_t>(n));
-  const std::size_t statesBytes = static_cast<std::size_t>(n) * sizeof(BodyState);
-  const std::unique_ptr<CollisionService> owner = warmedService(scene, n, settings, states);
-  CollisionService& service = *owner;
-  const std::size_t heapBytes = heapInUse() - heapBefore - statesBytes;
-  long contacts = 0, impulses = 0;
-  int step = 1;
-  for (auto _ : state) {
-    state.PauseTiming();
-    std::copy(scene.states[step & 1].begin(), scene.states[step & 1].end(), states.begin());
-    ++step;
-    state.ResumeTiming();
-    const CollisionReport report = service.collide(states);
-    contacts = static_cast<long>(report.contacts.size());
-    impulses = static_cast<long>(report.impulses.size());
-  }
-  reportStep(state, n, heapBytes, contacts);
-  state.counters["impulses"] = static_cast<double>(impulses);
+  ScatterStep method(scene, n, settings);
+  runSteps(state, method);
+  reportStep(state, n, method.heapBytes(), method.contacts());
+  state.counters["impulses"] = static_cast<double>(method.impulses());
   state.counters["service_bytes_per_body"] =
-      static_cast<double>(service.memory().total()) / n;
+      static_cast<double>(method.service().memory().total()) / n;
 }
 
 // The same step under other motions, to show what the kept pair list (core/pair_list.h) is
@@ -118,21 +74,20 @@ void BM_StepMotion_Scatter(benchmark::State& state) {
   CollisionSettings settings;
   settings.threads = static_cast<int>(state.range(2));
   if (motion == 0) settings.pairListSkin = 0.0;
-  std::vector<BodyState> states;
-  const std::unique_ptr<CollisionService> owner = warmedService(scene, n, settings, states);
-  CollisionService& service = *owner;
+  ScatterStep method(scene, n, settings);
+  CollisionService& service = method.service();
   const std::int64_t rebuildsBefore = service.pairListRebuilds();
-  int step = 1;
+  int poseSet = 1;
   for (auto _ : state) {
     state.PauseTiming();
     if (motion == 0) {
-      std::copy(scene.states[step & 1].begin(), scene.states[step & 1].end(), states.begin());
+      method.pose(poseSet);
+      poseSet ^= 1;
     } else {
-      for (BodyState& b : states) b.positionInertial += 1e-3 * b.velocityInertial;
+      for (BodyState& b : method.states()) b.positionInertial += 1e-3 * b.velocityInertial;
     }
-    ++step;
     state.ResumeTiming();
-    benchmark::DoNotOptimize(service.collide(states));
+    method.step();
   }
   state.counters["per_body"] = benchmark::Counter(
       n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
@@ -146,176 +101,83 @@ BENCHMARK(BM_StepMotion_Scatter)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
-// The pair work FCL's callback does once its manager reports an AABB pair: scatter's hierarchy
-// after the broadphase, on bounding spheres formed in the update loop.
-struct PeerPairs {
-  const ScaleScene* scene = nullptr;
-  const std::vector<BodyState>* states = nullptr;
-  std::vector<Vec3> centers;
-  long contacts = 0;
-
-  void test(int i, int j) {
-    if (i > j) std::swap(i, j);
-    const Shape& shape = *scene->shape;
-    const double r = shape.boundingSphere.radius;
-    if (!relativeDistanceTest(centers[i], r, centers[j], r)) return;
-    const BodyState& si = (*states)[i];
-    const BodyState& sj = (*states)[j];
-    const Placement a = placeBody(shape, si), b = placeBody(shape, sj);
-    if (!shape.isCentredSphere && !orientationTest(a.cylinder, b.cylinder)) return;
-    contacts += elementTest(shape, a, si, shape, b, sj).has_value();
-  }
-};
-
-bool fclPairCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
-  auto* pairs = static_cast<PeerPairs*>(data);
-  pairs->test(static_cast<int>(reinterpret_cast<std::intptr_t>(o1->getUserData())),
-              static_cast<int>(reinterpret_cast<std::intptr_t>(o2->getUserData())));
-  return false;  // go on
-}
-
 template <class Manager>
 void BM_Step_Fcl(benchmark::State& state) {
   const int n = static_cast<int>(state.range(1));
-  const ScaleScene& scene = scaleScene(bodyOf(state), n);
-  const bool sphere = scene.shape->isCentredSphere;
-  const std::size_t heapBefore = heapInUse();
-  // A sphere, or the chain's bounding cylinder (FCL's cylinders lie along z, the body axis is
-  // x: the pose is b^T M with M e_z = e_x), whose AABB holds the chain.
-  std::shared_ptr<fcl::CollisionGeometryd> geometry;
-  if (sphere)
-    geometry = std::make_shared<fcl::Sphered>(scene.shape->boundingSphere.radius);
-  else
-    geometry = std::make_shared<fcl::Cylinderd>(scene.shape->boundingCylinder.radius,
-                                                scene.shape->boundingCylinder.length);
-  Mat3 zToX;
-  zToX << 0, 0, 1, 0, 1, 0, -1, 0, 0;
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
-  std::vector<fcl::CollisionObjectd*> raw;
-  objects.reserve(n);
-  raw.reserve(n);
-  for (int i = 0; i < n; ++i) {
-    objects.push_back(std::make_unique<fcl::CollisionObjectd>(geometry));
-    objects.back()->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
-    raw.push_back(objects.back().get());
-  }
-  PeerPairs pairs;
-  pairs.scene = &scene;
-  pairs.centers.resize(n);
-  std::vector<BodyState> states = scene.states[0];
-  const auto placeAll = [&] {
-    for (int i = 0; i < n; ++i) {
-      const Mat3 rotation = rotationBodyToInertial(states[i]);
-      fcl::Transform3d tf = fcl::Transform3d::Identity();
-      tf.linear() = sphere ? Mat3::Identity() : Mat3(rotation * zToX);
-      tf.translation() = states[i].positionInertial;
-      objects[i]->setTransform(tf);
-      objects[i]->computeAABB();
-      pairs.centers[i] = states[i].positionInertial + rotation * scene.shape->boundingSphere.centerBody;
-    }
-  };
-  placeAll();
-  Manager manager;
-  manager.registerObjects(raw);
-  manager.setup();
-  pairs.states = &states;
-  manager.collide(&pairs, fclPairCallback);
-  const std::size_t heapBytes =
-      heapInUse() - heapBefore - states.capacity() * sizeof(BodyState);
-  long contacts = 0;
-  int step = 1;
-  for (auto _ : state) {
-    state.PauseTiming();
-    std::copy(scene.states[step & 1].begin(), scene.states[step & 1].end(), states.begin());
-    ++step;
-    state.ResumeTiming();
-    placeAll();
-    manager.update();
-    pairs.contacts = 0;
-    manager.collide(&pairs, fclPairCallback);
-    contacts = pairs.contacts;
-  }
-  reportStep(state, n, heapBytes, contacts);
+  FclStep<Manager> method(scaleScene(bodyOf(state), n), n);
+  runSteps(state, method);
+  reportStep(state, n, method.heapBytes(), method.contacts());
 }
 
 #ifdef SCATTER_HAVE_BULLET
 void BM_Step_Bullet(benchmark::State& state) {
   const int n = static_cast<int>(state.range(1));
-  const ScaleScene& scene = scaleScene(bodyOf(state), n);
-  const std::size_t heapBefore = heapInUse();
-  {
-    btDefaultCollisionConfiguration configuration;
-    btCollisionDispatcher dispatcher(&configuration);
-    btDbvtBroadphase broadphase;
-    btCollisionWorld world(&dispatcher, &broadphase, &configuration);
-    // The body: one sphere, or a compound of the chain's spheres on the body x axis.
-    std::vector<std::unique_ptr<btCollisionShape>> children;
-    std::unique_ptr<btCollisionShape> shape;
-    const SphereChain& chain = scene.shape->chain;
-    if (scene.shape->isCentredSphere) {
-      shape = std::make_unique<btSphereShape>(chain.radius[0]);
-    } else {
-      auto compound = std::make_unique<btCompoundShape>(true, chain.size());
-      for (int k = 0; k < chain.size(); ++k) {
-        children.push_back(std::make_unique<btSphereShape>(chain.radius[k]));
-        btTransform local;
-        local.setIdentity();
-        local.setOrigin(btVector3(chain.x[k], 0, 0));
-        compound->addChildShape(local, children.back().get());
-      }
-      shape = std::move(compound);
-    }
-    std::vector<BodyState> states = scene.states[0];
-    std::vector<std::unique_ptr<btCollisionObject>> objects;
-    objects.reserve(n);
-    const auto placeAll = [&] {
-      for (int i = 0; i < n; ++i) {
-        const BodyState& s = states[i];
-        const btTransform tf(
-            btQuaternion(s.orientation.x(), s.orientation.y(), s.orientation.z(), s.orientation.w()),
-            btVector3(s.positionInertial.x(), s.positionInertial.y(), s.positionInertial.z()));
-        objects[i]->setWorldTransform(tf);
-      }
-    };
-    for (int i = 0; i < n; ++i) {
-      objects.push_back(std::make_unique<btCollisionObject>());
-      objects.back()->setCollisionShape(shape.get());
-      objects.back()->setCollisionFlags(0);  // dynamic: every pair is considered
-      objects.back()->setActivationState(DISABLE_DEACTIVATION);
-    }
-    placeAll();
-    for (auto& o : objects) world.addCollisionObject(o.get());
-    world.performDiscreteCollisionDetection();
-    const std::size_t heapBytes =
-        heapInUse() - heapBefore - states.capacity() * sizeof(BodyState);
-    long contacts = 0;
-    int step = 1;
-    for (auto _ : state) {
-      state.PauseTiming();
-      std::copy(scene.states[step & 1].begin(), scene.states[step & 1].end(), states.begin());
-      ++step;
-      state.ResumeTiming();
-      placeAll();
-      world.performDiscreteCollisionDetection();
-    }
-    // Contacts, counted after the timing: body pairs with a manifold point at distance <= 0
-    // (Bullet keeps points up to its contact breaking threshold, 2 cm, apart, and a compound
-    // pair may hold several manifolds).
-    std::vector<std::pair<const void*, const void*>> touching;
-    for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
-      const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
-      bool touches = false;
-      for (int k = 0; k < manifold->getNumContacts(); ++k)
-        touches |= manifold->getContactPoint(k).getDistance() <= 0;
-      if (touches) touching.emplace_back(manifold->getBody0(), manifold->getBody1());
-    }
-    std::sort(touching.begin(), touching.end());
-    contacts = std::unique(touching.begin(), touching.end()) - touching.begin();
-    reportStep(state, n, heapBytes, contacts);
-    for (auto& o : objects) world.removeCollisionObject(o.get());
-  }
+  BulletStep method(scaleScene(bodyOf(state), n), n);
+  runSteps(state, method);
+  reportStep(state, n, method.heapBytes(), method.contacts());
 }
 #endif
+
+// The targets' ratios from one run, step by step: each iteration steps every method once
+// (scatter on 1 and 2 threads, FCL's DynamicAABBTree_Array, Bullet), the order rotated from one
+// iteration to the next, each on the same pose set, and times each step (steady clock, the
+// state copies outside). A ratio counter is the median over the iterations of that iteration's
+// ratio, so a slow phase of the machine moves both sides of it. Each method's steps run
+// between the others' (as in a host, whose integrator runs between two collision steps), so
+// no method finds its data in cache from its own previous step.
+void BM_Paired_Step(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(1));
+  const ScaleScene& scene = scaleScene(bodyOf(state), n);
+  CollisionSettings one, two;
+  one.threads = 1;
+  two.threads = 2;
+  ScatterStep scatter1(scene, n, one), scatter2(scene, n, two);
+  FclArrayStep fcl(scene, n);
+  std::vector<std::function<void(int)>> poses = {[&](int k) { scatter1.pose(k); },
+                                                 [&](int k) { scatter2.pose(k); },
+                                                 [&](int k) { fcl.pose(k); }};
+  std::vector<std::function<void()>> steps = {[&] { scatter1.step(); }, [&] { scatter2.step(); },
+                                              [&] { fcl.step(); }};
+#ifdef SCATTER_HAVE_BULLET
+  BulletStep bullet(scene, n);
+  poses.push_back([&](int k) { bullet.pose(k); });
+  steps.push_back([&] { bullet.step(); });
+#endif
+  const std::size_t methods = steps.size();
+  std::vector<std::vector<double>> seconds(methods);
+  using Clock = std::chrono::steady_clock;
+  int poseSet = 1, first = 0;
+  for (auto _ : state) {
+    for (std::size_t m = 0; m < methods; ++m) {
+      const std::size_t k = (first + m) % methods;
+      poses[k](poseSet);
+      const auto t0 = Clock::now();
+      steps[k]();
+      seconds[k].push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    }
+    poseSet ^= 1;
+    first = (first + 1) % static_cast<int>(methods);
+  }
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  const auto medianRatio = [&](std::size_t top, std::size_t bottom) {
+    std::vector<double> r(seconds[top].size());
+    for (std::size_t i = 0; i < r.size(); ++i) r[i] = seconds[top][i] / seconds[bottom][i];
+    return median(r);
+  };
+  state.counters["scatter_1t_ms"] = 1e3 * median(seconds[0]);
+  state.counters["scatter_2t_ms"] = 1e3 * median(seconds[1]);
+  state.counters["fcl_array_ms"] = 1e3 * median(seconds[2]);
+  state.counters["fcl_array_over_1t"] = medianRatio(2, 0);
+  state.counters["speedup_2t"] = medianRatio(0, 1);
+#ifdef SCATTER_HAVE_BULLET
+  state.counters["bullet_ms"] = 1e3 * median(seconds[3]);
+  state.counters["bullet_over_1t"] = medianRatio(3, 0);
+#endif
+  state.counters["contacts"] = static_cast<double>(scatter1.contacts());
+}
 
 // The overhead claim: the share of a step the service takes next to the host integrator
 // (core/host_integrator.h, RK4 attitude, exact translation) at 72,200 chains, sparse (0.05
@@ -370,6 +232,12 @@ BENCHMARK(BM_Step_Fcl<fcl::DynamicAABBTreeCollisionManager_Arrayd>)
 #ifdef SCATTER_HAVE_BULLET
 BENCHMARK(BM_Step_Bullet)->Apply([](auto* b) { scaleArgs(b, false, true); });
 #endif
+BENCHMARK(BM_Paired_Step)
+    ->ArgNames({"body", "bodies"})
+    ->ArgsProduct({{0, 1}, {72200}})
+    ->Iterations(40)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Overhead_HostStep)
     ->ArgNames({"body", "bodies", "neighbours_x100"})
     ->Args({1, 72200, 5})

@@ -40,6 +40,7 @@ def load(path):
         data = json.load(f)
     steps = defaultdict(dict)  # (body, n) -> method -> row
     overhead = []
+    paired = []
     for b in data["benchmarks"]:
         if b.get("aggregate_name", "median") != "median" or b.get("run_type") == "iteration" and "aggregate_name" in b:
             continue
@@ -47,13 +48,16 @@ def load(path):
         if name.startswith("BM_Overhead"):
             overhead.append((name, b))
             continue
+        if name.startswith("BM_Paired_Step"):
+            paired.append((name, b))
+            continue
         m = method_of(name)
         if m is None:
             continue
         body = int(re.search(r"body:(\d+)", name).group(1))
         n = int(re.search(r"bodies:(\d+)", name).group(1))
         steps[(body, n)][m] = b
-    return data.get("context", {}), steps, overhead
+    return data.get("context", {}), steps, overhead, paired
 
 
 def ms(row):
@@ -61,8 +65,17 @@ def ms(row):
     return row["real_time"] * scale
 
 
-def tables(steps, overhead):
+def tables(steps, overhead, paired):
     out = []
+    if paired:
+        out.append("\nSide by side, step by step (BM_Paired_Step): medians of each iteration's ratio\n")
+        out.append("| body | N | scatter 1t ms | scatter 2t ms | FCL Array ms | Bullet ms | FCL Array / 1t | Bullet / 1t | 1t / 2t |")
+        out.append("|---|---|---|---|---|---|---|---|---|")
+        for name, b in paired:
+            body = BODIES[int(re.search(r"body:(\d+)", name).group(1))]
+            n = int(re.search(r"bodies:(\d+)", name).group(1))
+            g = lambda k, fmt: fmt.format(b[k]) if k in b else "-"
+            out.append(f"| {body} | {n:,} | {g('scatter_1t_ms', '{:.2f}')} | {g('scatter_2t_ms', '{:.2f}')} | {g('fcl_array_ms', '{:.1f}')} | {g('bullet_ms', '{:.1f}')} | {g('fcl_array_over_1t', '{:.1f}x')} | {g('bullet_over_1t', '{:.1f}x')} | {g('speedup_2t', '{:.2f}x')} |")
     for body in (0, 1):
         out.append(f"\n{BODIES[body]}: ms per step (ns per body), medians\n")
         out.append("| N | " + " | ".join(lbl for _, lbl, _ in METHODS) + " | FCL Array / scatter 1t | Bullet / scatter 1t | 1t / 2t |")
@@ -158,9 +171,12 @@ def svg(steps):
 
 
 def main():
-    context, steps, overhead = load(sys.argv[1])
+    context, steps, overhead, paired = load(sys.argv[1])
     print(f"# {context.get('date', '')}, {context.get('num_cpus', '?')} CPUs, load {context.get('load_avg', '')}")
-    print(tables(steps, overhead))
+    print(tables(steps, overhead, paired))
+    if not steps:  # a filtered run without the BM_Step_* rows: keep the plot as it is
+        print(f"\nno BM_Step_* rows: {sys.argv[2]} not written")
+        return
     with open(sys.argv[2], "w") as f:
         f.write(svg(steps) + "\n")
 
