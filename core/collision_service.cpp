@@ -75,11 +75,14 @@ struct CollisionService::Scratch {
     // the union-find).
     std::vector<AppliedImpulse> impulses;
     std::vector<ClusteredContact> clustered;
+    int contactCount = 0;  // found by the chunk (in `contacts`, or in place without threads)
     int sweeps = 0;
     bool limitReached = false;
   };
   std::vector<Chunk> chunks;
   int chunksUsed = 0;  // by the last findContacts
+  std::size_t lastContactCount = 0;  // of the last findContacts (the next one reserves it)
+  bool joinPending = false;          // the chunks' contacts wait for collide()'s join
   std::vector<int> contactsBefore;  // per chunk, during collide()
   struct alignas(64) Group {  // a group of islands of clustered contacts, during collide()
     // In contact order; (bodyA, bodyB) side by side is what the skip test of every sweep reads.
@@ -228,13 +231,15 @@ std::int64_t CollisionService::pairListRebuilds() const {
 
 std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> states,
                                                     HierarchyCounters* countersOut) const {
-  return findContactsWith(states, countersOut, {});
+  std::vector<Contact> contacts;
+  findContactsWith(states, countersOut, {}, contacts);
+  return contacts;
 }
 
-std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyState> states,
-                                                        HierarchyCounters* countersOut,
-                                                        std::span<BodyState> resolving,
-                                                        bool join) const {
+void CollisionService::findContactsWith(std::span<const BodyState> states,
+                                        HierarchyCounters* countersOut,
+                                        std::span<BodyState> resolving,
+                                        std::vector<Contact>& contacts, bool deferJoin) const {
   const int n = bodyCount();
   if (static_cast<int>(states.size()) != n)
     throw std::invalid_argument("findContacts: one state per registered body expected");
@@ -372,9 +377,15 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
   const auto typeOf = [&](int body) {
     return oneType ? BodyType(types_[0]) : types_[typeOf_[body]];
   };
+  // One thread runs the chunks in order, so their contacts can go straight into `contacts`,
+  // in the order the join would give, without the copy (0.24 ms at 72,200 spheres).
+  const bool direct = pool == nullptr;
+  if (direct) contacts.reserve(s.lastContactCount + s.lastContactCount / 8);
   parallel(chunkCount, [&](int k) {
     Scratch::Chunk& chunk = s.chunks[k];
     chunk.contacts.clear();
+    std::vector<Contact>& found = direct ? contacts : chunk.contacts;
+    const std::size_t chunkBegin = found.size();
     chunk.levers.clear();
     chunk.impulses.clear();
     chunk.clustered.clear();
@@ -431,7 +442,7 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
       }
       ++counters.element.pairsPassed;
       const Vec3 bToA = states[j].positionInertial - states[i].positionInertial;
-      const Contact& contact = chunk.contacts.emplace_back(
+      const Contact& contact = found.emplace_back(
           Contact{i, j, element->point, element->normal, element->depth, element->touchingPairs,
                   fromB + bToA, fromB});
       if (!withLevers) continue;
@@ -441,7 +452,7 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
                                     contact.armB)
               : contactLever(masses_[typeA.mass], dcmA, contact.armA, masses_[typeB.mass], dcmB,
                              contact.armB, contact.normalInertial);
-      const int index = static_cast<int>(chunk.contacts.size()) - 1;  // within the chunk
+      const int index = static_cast<int>(found.size() - chunkBegin) - 1;  // within the chunk
       if (nearCount[i] != 1 || nearCount[j] != 1) {
         chunk.clustered.push_back({index, {i, j}});
         chunk.levers.push_back(lever);
@@ -459,20 +470,21 @@ std::vector<Contact> CollisionService::findContactsWith(std::span<const BodyStat
       chunk.sweeps = std::max(chunk.sweeps, sweep == maxSweeps ? maxSweeps : sweep + 1);
       chunk.limitReached |= sweep == maxSweeps;
     }
+    chunk.contactCount = static_cast<int>(found.size() - chunkBegin);
   });
 
   HierarchyCounters counters;  // integers: any order of summing gives the same
   std::size_t contactCount = 0;
   for (int k = 0; k < chunkCount; ++k) {
     counters += s.chunks[k].counters;
-    contactCount += s.chunks[k].contacts.size();
+    contactCount += static_cast<std::size_t>(s.chunks[k].contactCount);
   }
   counters.broadphase.pairsIn = static_cast<std::uint64_t>(n) * (n > 0 ? n - 1 : 0) / 2;
   s.chunksUsed = chunkCount;
+  s.lastContactCount = contactCount;
+  s.joinPending = !direct && deferJoin;
   if (countersOut) *countersOut = counters;
-  std::vector<Contact> contacts;
-  if (join) joinChunkContacts(s, contacts, contactCount);
-  return contacts;
+  if (!direct && !deferJoin) joinChunkContacts(s, contacts, contactCount);
 }
 
 // Joined by one thread: in parallel (into a zero-filled vector) it took longer (0.5-0.6
@@ -515,7 +527,7 @@ double CollisionService::medianBoundingRadius() const {
 
 CollisionReport CollisionService::collide(std::span<BodyState> states) {
   CollisionReport report;
-  findContactsWith(states, &report.counters, states, /*join=*/false);
+  findContactsWith(states, &report.counters, states, report.contacts, /*deferJoin=*/true);
   totals_ += report.counters;
 
   // The resolution loop of [36] is a sequence of sweeps over the contacts in (bodyA, bodyB)
@@ -531,7 +543,7 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   contactsBefore.assign(static_cast<std::size_t>(chunkCount) + 1, 0);
   for (int k = 0; k < chunkCount; ++k) {
     Scratch::Chunk& chunk = s.chunks[k];
-    contactsBefore[k + 1] = contactsBefore[k] + static_cast<int>(chunk.contacts.size());
+    contactsBefore[k + 1] = contactsBefore[k] + chunk.contactCount;
     for (Scratch::ClusteredContact& c : chunk.clustered) c.index += contactsBefore[k];
     for (AppliedImpulse& a : chunk.impulses) a.contactIndex += contactsBefore[k];
   }
@@ -626,9 +638,10 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
         group.levers.push_back(&s.chunks[k].levers[q]);
       }
   };
-  // The join of the contacts and the union-find read and write nothing in common: with
-  // threads they run side by side (the sweeps below read both).
-  if (pool) {
+  // The join of the contacts (with threads; without, pass 2 wrote them in place) and the
+  // union-find read and write nothing in common: they run side by side (the sweeps below read
+  // both).
+  if (s.joinPending && pool) {
     pool->parallelFor(2, [&](int task) {
       if (task == 0)
         joinChunkContacts(s, report.contacts, joinedCount);
@@ -636,9 +649,10 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
         dealIslands();
     });
   } else {
-    joinChunkContacts(s, report.contacts, joinedCount);
+    if (s.joinPending) joinChunkContacts(s, report.contacts, joinedCount);
     dealIslands();
   }
+  s.joinPending = false;
   // A contact whose two bodies got no impulse since it was last found not approaching would
   // find the same S (the same bits: nothing it reads has changed), so a sweep after the first
   // skips it; only contacts next to an impulse are looked at again. Stamps, per group:

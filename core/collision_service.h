@@ -163,14 +163,15 @@ class CollisionService {
   };
   struct Scratch;  // a step's buffers and the thread pool (collision_service.cpp)
   Scratch& scratch() const;
-  // findContacts; for collide(), `resolving` is the same states, writable: then each
-  // contact's ContactLever is kept in the scratch, and a contact between two bodies that have
-  // no other candidate is resolved on the spot (collide() resolves the rest). With `join`
-  // false the contacts stay in the chunks and the vector returned is empty (collide() joins
-  // them itself, beside the union-find).
-  std::vector<Contact> findContactsWith(std::span<const BodyState> states,
-                                        HierarchyCounters* counters,
-                                        std::span<BodyState> resolving, bool join = true) const;
+  // findContacts into `contacts` (empty); for collide(), `resolving` is the same states,
+  // writable: then each contact's ContactLever is kept in the scratch, and a contact between
+  // two bodies that have no other candidate is resolved on the spot (collide() resolves the
+  // rest). Without threads the chunks, run in order, write straight into `contacts`. With
+  // threads each chunk keeps its own, joined into `contacts` at the end, or, with
+  // `deferJoin`, left in the chunks (collide() joins them itself, beside the union-find).
+  void findContactsWith(std::span<const BodyState> states, HierarchyCounters* counters,
+                        std::span<BodyState> resolving, std::vector<Contact>& contacts,
+                        bool deferJoin = false) const;
   // The chunks' contacts, in chunk order, appended to `contacts` (`count` of them in all).
   static void joinChunkContacts(const Scratch& s, std::vector<Contact>& contacts,
                                 std::size_t count);
