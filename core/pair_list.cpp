@@ -4,13 +4,16 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "core/thread_pool.h"
 
 namespace scatter {
 namespace {
 
-constexpr int kCheckBlock = 16384;  // bodies per task of the validity check
+constexpr int kCheckBlock = 4096;  // bodies per task of the validity check (18 at 72,200)
 
 template <class F>
 void forEach(ThreadPool* pool, int count, F&& fn) {
@@ -22,35 +25,72 @@ void forEach(ThreadPool* pool, int count, F&& fn) {
 
 }  // namespace
 
+DisplacementSpread PairList::spreadOf(int begin, int end, CenterArray centers, RadiusArray radii,
+                                      bool vectorized) const {
+  DisplacementSpread s;
+  const double halfSkin = 0.5 * skin_;
+  int i = begin;
+#if defined(__SSE2__)
+  if (vectorized) {
+    // x and y in one register, z in the low lane of another: the scalar loop's operations,
+    // lane for lane. _mm_min_pd and _mm_max_pd differ from std::min and std::max only for a
+    // NaN (which fails the finite check, so the verdict does not read the spread) and for
+    // ties of -0 and +0 (equal in every use of the spread).
+    const __m128d anchorXy = _mm_loadu_pd(anchor_.data());
+    const __m128d anchorZ = _mm_set_sd(anchor_.z());
+    const __m128d zero = _mm_setzero_pd();
+    __m128d loXy = _mm_set1_pd(DisplacementSpread::kInfinity), hiXy = _mm_set1_pd(-DisplacementSpread::kInfinity);
+    __m128d loZ = loXy, hiZ = hiXy;
+    __m128d finiteXy = _mm_cmpeq_pd(zero, zero), finiteZ = finiteXy;  // all ones
+    bool radiiOk = true;
+    for (; i < end; ++i) {
+      const double* c = centers.address(static_cast<std::size_t>(i));
+      const float* o = builtOffsets_[i].data();
+      const __m128d offsetXy = _mm_cvtps_pd(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(o))));
+      const __m128d offsetZ = _mm_cvtss_sd(zero, _mm_load_ss(o + 2));
+      const __m128d dXy = _mm_sub_pd(_mm_loadu_pd(c), _mm_add_pd(anchorXy, offsetXy));
+      const __m128d dZ = _mm_sub_sd(_mm_load_sd(c + 2), _mm_add_sd(anchorZ, offsetZ));
+      // d - d is 0 only for a finite d.
+      finiteXy = _mm_and_pd(finiteXy, _mm_cmpeq_pd(_mm_sub_pd(dXy, dXy), zero));
+      finiteZ = _mm_and_pd(finiteZ, _mm_cmpeq_sd(_mm_sub_sd(dZ, dZ), zero));  // low lane
+      radiiOk &= radii[i] + halfSkin == grownRadii_[i];
+      loXy = _mm_min_pd(loXy, dXy);
+      hiXy = _mm_max_pd(hiXy, dXy);
+      loZ = _mm_min_sd(loZ, dZ);
+      hiZ = _mm_max_sd(hiZ, dZ);
+    }
+    _mm_storeu_pd(s.lo, loXy);
+    _mm_storeu_pd(s.hi, hiXy);
+    s.lo[2] = _mm_cvtsd_f64(loZ);
+    s.hi[2] = _mm_cvtsd_f64(hiZ);
+    s.ok = radiiOk && _mm_movemask_pd(finiteXy) == 3 && (_mm_movemask_pd(finiteZ) & 1) == 1;
+    return s;
+  }
+#else
+  (void)vectorized;
+#endif
+  bool ok = true;
+  for (; i < end; ++i) {
+    const Vec3 d = centers[i] - (anchor_ + builtOffsets_[i].cast<double>());
+    // d - d is 0 only for a finite d; the grown radius, formed again, catches a changed (or
+    // NaN) radius.
+    ok &= (d.x() - d.x() == 0.0) & (d.y() - d.y() == 0.0) & (d.z() - d.z() == 0.0) &
+          (radii[i] + halfSkin == grownRadii_[i]);
+    for (int axis = 0; axis < 3; ++axis) {
+      s.lo[axis] = std::min(s.lo[axis], d[axis]);
+      s.hi[axis] = std::max(s.hi[axis], d[axis]);
+    }
+  }
+  s.ok = ok;
+  return s;
+}
+
 bool PairList::holds(CenterArray centers, RadiusArray radii, ThreadPool* pool) const {
   const int n = static_cast<int>(centers.size());
-  struct Spread {
-    double lo[3], hi[3];
-    bool ok = true;  // finite displacements, unchanged radii
-  };
   const int blocks = (n + kCheckBlock - 1) / kCheckBlock;
-  std::vector<Spread> spreads(static_cast<std::size_t>(blocks));
+  std::vector<DisplacementSpread> spreads(static_cast<std::size_t>(blocks));
   forEach(pool, blocks, [&](int k) {
-    Spread s;
-    for (int axis = 0; axis < 3; ++axis) {
-      s.lo[axis] = std::numeric_limits<double>::infinity();
-      s.hi[axis] = -std::numeric_limits<double>::infinity();
-    }
-    const int end = std::min(n, (k + 1) * kCheckBlock);
-    bool ok = true;
-    for (int i = k * kCheckBlock; i < end; ++i) {
-      const Vec3 d = centers[i] - (anchor_ + builtOffsets_[i].cast<double>());
-      // d - d is 0 only for a finite d; the grown radius, formed again, catches a changed (or
-      // NaN) radius.
-      ok &= (d.x() - d.x() == 0.0) & (d.y() - d.y() == 0.0) & (d.z() - d.z() == 0.0) &
-            (radii[i] + 0.5 * skin_ == grownRadii_[i]);
-      for (int axis = 0; axis < 3; ++axis) {
-        s.lo[axis] = std::min(s.lo[axis], d[axis]);
-        s.hi[axis] = std::max(s.hi[axis], d[axis]);
-      }
-    }
-    s.ok = ok;
-    spreads[k] = s;
+    spreads[k] = spreadOf(k * kCheckBlock, std::min(n, (k + 1) * kCheckBlock), centers, radii);
   });
   // min and max are exact, so any grouping of the blocks gives the same verdict.
   double lo[3], hi[3];
@@ -58,7 +98,7 @@ bool PairList::holds(CenterArray centers, RadiusArray radii, ThreadPool* pool) c
     lo[axis] = std::numeric_limits<double>::infinity();
     hi[axis] = -std::numeric_limits<double>::infinity();
   }
-  for (const Spread& s : spreads) {
+  for (const DisplacementSpread& s : spreads) {
     if (!s.ok) return false;
     for (int axis = 0; axis < 3; ++axis) {
       lo[axis] = std::min(lo[axis], s.lo[axis]);

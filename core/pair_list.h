@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -24,6 +25,16 @@
 namespace scatter {
 
 class ThreadPool;
+
+// The displacements d_i of some bodies since the build (see above): per axis the least and the
+// greatest, and whether every d_i is finite and every radius unchanged. min and max are exact,
+// so the spreads of blocks combine in any grouping to the same verdict.
+struct DisplacementSpread {
+  static constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  double lo[3] = {kInfinity, kInfinity, kInfinity};
+  double hi[3] = {-kInfinity, -kInfinity, -kInfinity};
+  bool ok = true;
+};
 
 // Pairs of the list per chunk handed out by chunkPairs (a chunk per task of a step).
 inline constexpr int kListPairsPerChunk = 2048;
@@ -42,6 +53,12 @@ class PairList {
     return static_cast<int>((pairs_.size() + kListPairsPerChunk - 1) / kListPairsPerChunk);
   }
   std::span<const BodyPair> chunkPairs(int chunk) const;
+
+  // The spread of bodies [begin, end) at these centres and radii, against the last build (same
+  // body count). `vectorized`: two axes a register where the target has SSE2, else (and with
+  // false) one axis at a time; the verdicts are the same (tested).
+  DisplacementSpread spreadOf(int begin, int end, CenterArray centers, RadiusArray radii,
+                              bool vectorized = true) const;
 
   std::size_t listedPairs() const { return pairs_.size(); }
   std::int64_t rebuilds() const { return rebuilds_; }

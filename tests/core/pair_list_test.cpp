@@ -125,13 +125,56 @@ TEST(PairList, AddedBodyChangedRadiusOrNonFiniteCentreRebuilds) {
   EXPECT_TRUE(list.update(more.centers, more.radii, skin));
   EXPECT_EQ(listed(list, more), grid.pairs(more.centers, more.radii));
   for (double bad :
-       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
-    Spheres broken = s;
-    broken.centers[9].x() = bad;
-    EXPECT_TRUE(list.update(broken.centers, broken.radii, skin));
-    EXPECT_TRUE(list.update(broken.centers, broken.radii, skin));  // never kept
-    EXPECT_EQ(listed(list, broken), grid.pairs(broken.centers, broken.radii));
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()})
+    for (int axis = 0; axis < 3; ++axis) {  // x and y share a register in the SSE2 check, z not
+      Spheres broken = s;
+      broken.centers[9][axis] = bad;
+      EXPECT_TRUE(list.update(broken.centers, broken.radii, skin)) << axis;
+      EXPECT_TRUE(list.update(broken.centers, broken.radii, skin)) << axis;  // never kept
+      EXPECT_EQ(listed(list, broken), grid.pairs(broken.centers, broken.radii));
+      ASSERT_TRUE(list.update(s.centers, s.radii, skin));
+    }
+}
+
+// The check of the displacements two axes a register (SSE2) and one axis at a time: the same
+// spread and the same verdict over random moves, with non-finite coordinates on each axis,
+// changed radii, bodies exactly where they were built (displacements of +-0) and blocks of
+// every length from 0.
+TEST(PairList, TheTwoFormsOfTheDisplacementCheckAgree) {
+  Random rng(7206);
+  Spheres built = randomSpheres(rng, 300, Vec3(-2e3, 5e2, 1e-3));
+  const double skin = 0.02;
+  PairList list;
+  ASSERT_TRUE(list.update(built.centers, built.radii, skin));
+  const double bad[] = {std::numeric_limits<double>::quiet_NaN(),
+                        std::numeric_limits<double>::infinity(),
+                        -std::numeric_limits<double>::infinity()};
+  int okCases = 0, notOkCases = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    Spheres now = built;
+    const int moved = static_cast<int>(rng.uniform(0, 300));
+    for (int k = 0; k < moved; ++k) {
+      const int i = static_cast<int>(rng.uniform(0, 299.999));
+      now.centers[i] += Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)) * 0.01;
+    }
+    if (trial % 5 == 1)
+      now.centers[static_cast<int>(rng.uniform(0, 299.999))][trial % 3] = bad[(trial / 5) % 3];
+    if (trial % 7 == 2) now.radii[static_cast<int>(rng.uniform(0, 299.999))] *= 1.01;
+    const int begin = static_cast<int>(rng.uniform(0, 300));
+    const int end = begin + static_cast<int>(rng.uniform(0, 300.999 - begin));
+    const DisplacementSpread simd = list.spreadOf(begin, end, now.centers, now.radii, true);
+    const DisplacementSpread scalar = list.spreadOf(begin, end, now.centers, now.radii, false);
+    ASSERT_EQ(simd.ok, scalar.ok) << trial;
+    (scalar.ok ? okCases : notOkCases) += 1;
+    if (!scalar.ok) continue;
+    for (int axis = 0; axis < 3; ++axis) {
+      EXPECT_EQ(simd.lo[axis], scalar.lo[axis]) << trial << " " << axis;
+      EXPECT_EQ(simd.hi[axis], scalar.hi[axis]) << trial << " " << axis;
+    }
   }
+  // Both kinds of case were met.
+  EXPECT_GT(okCases, 100);
+  EXPECT_GT(notOkCases, 20);
 }
 
 // Through the service: a host loop of 40 steps of a mixed scene gives the same contacts,
