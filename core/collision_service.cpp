@@ -417,8 +417,9 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
         // (q = 0, centredSpheresLever) reads an attitude, so this runs on the positions alone,
         // without forming the placements.
         ++counters.element.pairsIn;
-        element = chainContact({&shapeA.chain, states[i].positionInertial, Vec3::UnitX()},
-                               {&shapeB.chain, states[j].positionInertial, Vec3::UnitX()});
+        element =
+            singleSpheresContact({&shapeA.chain, states[i].positionInertial, Vec3::UnitX()},
+                                 {&shapeB.chain, states[j].positionInertial, Vec3::UnitX()});
         if (!element) continue;
         fromB = element->pointFromB;
       } else {

@@ -136,23 +136,6 @@ inline std::uint64_t nearSpheres(const double* x, const double* radius, int m, d
 // SSE2 steps with no data-dependent branch; the crossover has not been measured.
 constexpr int kWindowSearchAbove = 16;
 
-// One sphere each (spheres, the commonest bodies of a large scene): the one pair of [8]-[11]
-// without the axial frame and the culls, by the same operations as the loop below (so the same
-// bits; the culls never drop a touching pair).
-std::optional<ElementContact> singleSpheresContact(const ChainPlacement& a, const ChainPlacement& b) {
-  const Vec3 d = a.origin - b.origin;
-  const Vec3 centerA = d + a.chain->x[0] * a.axis;  // relative to B's c.g.
-  const Vec3 centerB = b.chain->x[0] * b.axis;
-  const double ra = a.chain->radius[0], rb = b.chain->radius[0];
-  LazyFallback fallback{a.origin, b.origin, lengthScale(a, b)};
-  const SpherePairContact pair =
-      spherePairContact(centerA, ra, centerB, rb, fallback.get(centerA - centerB, ra + rb));
-  if (!pair.touching) return std::nullopt;
-  ContactAverage average;
-  average.add(pair.point, pair.normal, pair.depth);
-  return average.finish(b.origin);
-}
-
 }  // namespace
 
 Vec3 chainFallbackNormal(const Vec3& originA, const Vec3& originB, double scale) {

@@ -12,6 +12,8 @@
 #include <optional>
 
 #include "geometry/sphere_chain.h"
+#include "geometry/sphere_pair_contact.h"
+#include "geometry/tolerances.h"
 #include "geometry/types.h"
 
 namespace scatter {
@@ -35,6 +37,38 @@ struct ElementContact {
 // no direction is preferred, and the inertial +z axis is taken (the impulse law [36] then acts
 // only if the bodies approach along it).
 Vec3 chainFallbackNormal(const Vec3& originA, const Vec3& originB, double lengthScale);
+
+// One sphere each (spheres, the commonest bodies of a large scene): the one pair of [8]-[11],
+// by the operations of the all-pairs loop's average of one pair (so the same bits), without
+// the axial frame and the culls. chainContact takes it for two one-sphere chains; the
+// collision service's pass 2 calls it for two centred spheres, inline.
+inline std::optional<ElementContact> singleSpheresContact(const ChainPlacement& a,
+                                                          const ChainPlacement& b) {
+  const Vec3 d = a.origin - b.origin;
+  const Vec3 centerA = d + a.chain->x[0] * a.axis;  // relative to B's c.g.
+  const Vec3 centerB = b.chain->x[0] * b.axis;
+  const double ra = a.chain->radius[0], rb = b.chain->radius[0];
+  const Vec3 separation = centerA - centerB;
+  const double reach = ra + rb;
+  if (separation.squaredNorm() > reach * reach) return std::nullopt;  // [9]
+  // chainFallbackNormal costs a square root and a division and serves only coincident
+  // centres: formed from twice spherePairContact's threshold on (in |R|^2, which rounds
+  // otherwise than |R|), so it is there whenever it is used.
+  const double near = 2.0 * tolerance::kCoincidentCenters * reach;
+  const Vec3 fallback = separation.squaredNorm() <= near * near
+                            ? chainFallbackNormal(a.origin, b.origin,
+                                                  a.chain->maxRadius + b.chain->maxRadius)
+                            : Vec3::UnitZ();
+  const SpherePairContact pair = spherePairContact(centerA, ra, centerB, rb, fallback);
+  // The average of one pair (ContactAverage): its sums start at +0, hence the additions.
+  ElementContact contact;
+  contact.pointFromB = Vec3::Zero() + pair.point;
+  contact.normal = Vec3::Zero() + pair.normal;
+  contact.point = b.origin + contact.pointFromB;
+  contact.depth = pair.depth;
+  contact.touchingPairs = 1;
+  return contact;
+}
 
 // The pruned element test: B's spheres are placed in A's axial frame once, those farther from
 // A's axis than they could reach are dropped, and the rest are compared only with A's spheres
