@@ -8,6 +8,7 @@
 
 #include "core/body_state.h"
 #include "core/mass_properties.h"
+#include "geometry/tolerances.h"
 
 namespace scatter {
 
@@ -118,14 +119,33 @@ ContactImpulse resolveContact(BodyState& a, const MassProperties& massA, const M
                               BodyState& b, const MassProperties& massB, const Mat3& dcmB,
                               const Vec3& pointInertial, const Vec3& normal, double restitution);
 
-// The same with the moment arms r_A = c - R_A and r_B = c - R_B (inertial) given [24]: what
-// the collision service uses, as it forms the arms from positions relative to the bodies, so
-// bodies far from the inertial origin keep the digits of their arms.
 // One evaluation of a contact whose lever is formed: S [33] from the current velocities and,
-// if the pair approaches, G [36] applied to both [34]-[35].
-ContactImpulse resolveContactWithLever(BodyState& a, BodyState& b, const ContactLever& lever,
-                                       const Vec3& normal, double restitution);
+// if the pair approaches, G [36] applied to both [34]-[35]. Inline: the collision service
+// calls it for every evaluation, in its two hottest loops.
+inline ContactImpulse resolveContactWithLever(BodyState& a, BodyState& b,
+                                              const ContactLever& lever, const Vec3& normal,
+                                              double restitution) {
+  const Vec3 normalA = -normal;  // [18]
+  const Vec3& normalB = normal;
+  ContactImpulse result;
+  result.approachSpeed = approachSpeed(normalA, a.velocityInertial, lever.armA, a.omegaBody,
+                                       normalB, b.velocityInertial, lever.armB, b.omegaBody);
+  // Separating (or NaN): nothing to do, and no need of the scale (tol x scale >= 0).
+  if (!(result.approachSpeed > 0.0)) return result;
+  const double velocityScale = a.velocityInertial.norm() + b.velocityInertial.norm() +
+                               a.omegaBody.norm() * lever.armLengthA +
+                               b.omegaBody.norm() * lever.armLengthB;
+  if (!(result.approachSpeed > tolerance::kApproachSpeed * velocityScale)) return result;
+  result.impulse = (1.0 + restitution) * result.approachSpeed / lever.effectiveInverseMass;
+  result.applied = true;
+  applyImpulse(a, lever.inverseMassA, result.impulse, normalA, lever.jqA);
+  applyImpulse(b, lever.inverseMassB, result.impulse, normalB, lever.jqB);
+  return result;
+}
 
+// The same with the moment arms r_A = c - R_A and r_B = c - R_B (inertial) given [24]: the
+// arms formed from positions relative to the bodies, so bodies far from the inertial origin
+// keep the digits of their arms.
 ContactImpulse resolveContactAtArms(BodyState& a, const MassProperties& massA, const Mat3& dcmA,
                                     BodyState& b, const MassProperties& massB, const Mat3& dcmB,
                                     const Vec3& armInertialA, const Vec3& armInertialB,
