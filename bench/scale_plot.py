@@ -65,17 +65,28 @@ def ms(row):
     return row["real_time"] * scale
 
 
+def markdown_table(out, title, columns, rows):
+    out.append(f"\n{title}\n")
+    out.append("| " + " | ".join(columns) + " |")
+    out.append("|---" * len(columns) + "|")
+    out.extend("| " + " | ".join(row) + " |" for row in rows)
+
+
 def tables(steps, overhead, paired):
     out = []
     if paired:
-        out.append("\nSide by side, step by step (BM_Paired_Step): medians of each iteration's ratio\n")
-        out.append("| body | N | scatter 1t ms | scatter 2t ms | FCL Array ms | Bullet ms | FCL Array / 1t | Bullet / 1t | 1t / 2t |")
-        out.append("|---|---|---|---|---|---|---|---|---|")
+        rows = []
         for name, b in paired:
             body = BODIES[int(re.search(r"body:(\d+)", name).group(1))]
             n = int(re.search(r"bodies:(\d+)", name).group(1))
             g = lambda k, fmt: fmt.format(b[k]) if k in b else "-"
-            out.append(f"| {body} | {n:,} | {g('scatter_1t_ms', '{:.2f}')} | {g('scatter_2t_ms', '{:.2f}')} | {g('fcl_array_ms', '{:.1f}')} | {g('bullet_ms', '{:.1f}')} | {g('fcl_array_over_1t', '{:.1f}x')} | {g('bullet_over_1t', '{:.1f}x')} | {g('speedup_2t', '{:.2f}x')} |")
+            rows.append([body, f"{n:,}", g("scatter_1t_ms", "{:.2f}"), g("scatter_2t_ms", "{:.2f}"),
+                         g("fcl_array_ms", "{:.1f}"), g("bullet_ms", "{:.1f}"),
+                         g("fcl_array_over_1t", "{:.1f}x"), g("bullet_over_1t", "{:.1f}x"),
+                         g("speedup_2t", "{:.2f}x")])
+        markdown_table(out, "Side by side, step by step (BM_Paired_Step): medians of each iteration's ratio",
+                       ["body", "N", "scatter 1t ms", "scatter 2t ms", "FCL Array ms", "Bullet ms",
+                        "FCL Array / 1t", "Bullet / 1t", "1t / 2t"], rows)
     for body in (0, 1):
         out.append(f"\n{BODIES[body]}: ms per step (ns per body), medians\n")
         out.append("| N | " + " | ".join(lbl for _, lbl, _ in METHODS) + " | FCL Array / scatter 1t | Bullet / scatter 1t | 1t / 2t |")
@@ -103,13 +114,14 @@ def tables(steps, overhead, paired):
             g = lambda r, k, fmt="{:.0f}": fmt.format(r[k]) if k in r else "-"
             out.append(f"| {n:,} | {g(s, 'contacts')} | {g(s, 'heap_per_body')} | {g(s, 'service_bytes_per_body')} | {g(f, 'heap_per_body')} | {g(bl, 'contacts')} | {g(bl, 'heap_per_body')} |")
     if overhead:
-        out.append("\nShare of a host step (integrate every body, then collide), 72,200 bodies, 1 thread\n")
-        out.append("| scene | neighbours | integrate ms | collide ms | collision share |")
-        out.append("|---|---|---|---|---|")
+        rows = []
         for name, b in overhead:
             body = BODIES[int(re.search(r"body:(\d+)", name).group(1))]
             nb = int(re.search(r"neighbours_x100:(\d+)", name).group(1)) / 100
-            out.append(f"| {body} | {nb:g} | {b['integrate_ms']:.2f} | {b['collide_ms']:.2f} | {100 * b['collision_share']:.0f}% |")
+            rows.append([body, f"{nb:g}", f"{b['integrate_ms']:.2f}", f"{b['collide_ms']:.2f}",
+                         f"{100 * b['collision_share']:.0f}%"])
+        markdown_table(out, "Share of a host step (integrate every body, then collide), 72,200 bodies, 1 thread",
+                       ["scene", "neighbours", "integrate ms", "collide ms", "collision share"], rows)
     return "\n".join(out)
 
 
