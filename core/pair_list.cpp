@@ -39,14 +39,17 @@ DisplacementSpread PairList::spreadOf(int begin, int end, CenterArray centers, R
     const __m128d anchorXy = _mm_loadu_pd(anchor_.data());
     const __m128d anchorZ = _mm_set_sd(anchor_.z());
     const __m128d zero = _mm_setzero_pd();
-    __m128d loXy = _mm_set1_pd(DisplacementSpread::kInfinity), hiXy = _mm_set1_pd(-DisplacementSpread::kInfinity);
+    __m128d loXy = _mm_set1_pd(DisplacementSpread::kInfinity);
+    __m128d hiXy = _mm_set1_pd(-DisplacementSpread::kInfinity);
     __m128d loZ = loXy, hiZ = hiXy;
     __m128d finiteXy = _mm_cmpeq_pd(zero, zero), finiteZ = finiteXy;  // all ones
     bool radiiOk = true;
     for (; i < end; ++i) {
       const double* c = centers.address(static_cast<std::size_t>(i));
       const float* o = builtOffsets_[i].data();
-      const __m128d offsetXy = _mm_cvtps_pd(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(o))));
+      // The two floats of x and y as one 8-byte load (_mm_loadl_epi64 may alias them).
+      const __m128d offsetXy = _mm_cvtps_pd(
+          _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(o))));
       const __m128d offsetZ = _mm_cvtss_sd(zero, _mm_load_ss(o + 2));
       const __m128d dXy = _mm_sub_pd(_mm_loadu_pd(c), _mm_add_pd(anchorXy, offsetXy));
       const __m128d dZ = _mm_sub_sd(_mm_load_sd(c + 2), _mm_add_sd(anchorZ, offsetZ));
