@@ -82,7 +82,6 @@ struct CollisionService::Scratch {
   std::vector<Chunk> chunks;
   int chunksUsed = 0;  // by the last findContacts
   std::size_t lastContactCount = 0;  // of the last findContacts (the next one reserves it)
-  bool joinPending = false;          // the chunks' contacts wait for collide()'s join
   std::vector<int> contactsBefore;  // per chunk, during collide()
   struct alignas(64) Group {  // a group of islands of clustered contacts, during collide()
     // In contact order; (bodyA, bodyB) side by side is what the skip test of every sweep reads.
@@ -483,7 +482,6 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
   counters.broadphase.pairsIn = static_cast<std::uint64_t>(n) * (n > 0 ? n - 1 : 0) / 2;
   s.chunksUsed = chunkCount;
   s.lastContactCount = contactCount;
-  s.joinPending = !direct && deferJoin;
   if (countersOut) *countersOut = counters;
   if (!direct && !deferJoin) joinChunkContacts(s, contacts, contactCount);
 }
@@ -639,10 +637,10 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
         group.levers.push_back(&s.chunks[k].levers[q]);
       }
   };
-  // The join of the contacts (with threads; without, pass 2 wrote them in place) and the
-  // union-find read and write nothing in common: they run side by side (the sweeps below read
-  // both).
-  if (s.joinPending && pool) {
+  // With threads the chunks still hold their contacts (without, pass 2 wrote them in place).
+  // Their join and the union-find read and write nothing in common: they run side by side
+  // (the sweeps below read both).
+  if (pool) {
     pool->parallelFor(2, [&](int task) {
       if (task == 0)
         joinChunkContacts(s, report.contacts, joinedCount);
@@ -650,10 +648,8 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
         dealIslands();
     });
   } else {
-    if (s.joinPending) joinChunkContacts(s, report.contacts, joinedCount);
     dealIslands();
   }
-  s.joinPending = false;
   // A contact whose two bodies got no impulse since it was last found not approaching would
   // find the same S (the same bits: nothing it reads has changed), so a sweep after the first
   // skips it; only contacts next to an impulse are looked at again. Stamps, per group:
