@@ -15,34 +15,6 @@
 namespace scatter {
 namespace {
 
-double lengthScale(const ChainPlacement& a, const ChainPlacement& b) {
-  return a.chain->maxRadius + b.chain->maxRadius;
-}
-
-// chainFallbackNormal costs a square root and a division, and only coincident sphere centres
-// use it: computed on first need. spherePairContact takes the fallback when |R| is at most
-// kCoincidentCenters of the summed radii; asking for it from twice that (in |R|^2, which
-// rounds differently from |R|) on means the value is always there when it is used.
-class LazyFallback {
- public:
-  LazyFallback(const Vec3& originA, const Vec3& originB, double scale)
-      : originA_(originA), originB_(originB), scale_(scale) {}
-  const Vec3& get(const Vec3& separation, double radiusSum) {
-    const double near = 2.0 * tolerance::kCoincidentCenters * radiusSum;
-    if (!ready_ && separation.squaredNorm() <= near * near) {
-      normal_ = chainFallbackNormal(originA_, originB_, scale_);
-      ready_ = true;
-    }
-    return normal_;  // +z until computed: unused then, as |R| is above the threshold
-  }
-
- private:
-  const Vec3& originA_;
-  const Vec3& originB_;
-  double scale_;
-  Vec3 normal_ = Vec3::UnitZ();
-  bool ready_ = false;
-};
 
 // A's spheres seen from B's axis, relative to B's c.g. (relative first: positions far from 0
 // keep their digits). Sphere k of A is at v_k = d + x_k a_A with d = R_A - R_B [8]; along B's
@@ -179,7 +151,7 @@ std::optional<ElementContact> chainContact(const ChainPlacement& a, const ChainP
   f.bLo = xb[0];
   f.bHi = xb[nb - 1];
 
-  LazyFallback fallback{a.origin, b.origin, lengthScale(a, b)};
+  chain_detail::LazyFallback fallback{a.origin, b.origin, chain_detail::lengthScale(a, b)};
   ContactAverage average;
   double t[kBlock], radial2[kBlock];
   for (int base = 0; base < na; base += kBlock) {
@@ -218,7 +190,7 @@ std::optional<ElementContact> chainContact(const ChainPlacement& a, const ChainP
 
 std::optional<ElementContact> chainContactAllPairs(const ChainPlacement& a,
                                                    const ChainPlacement& b) {
-  const Vec3 fallback = chainFallbackNormal(a.origin, b.origin, lengthScale(a, b));
+  const Vec3 fallback = chainFallbackNormal(a.origin, b.origin, chain_detail::lengthScale(a, b));
   const Vec3 d = a.origin - b.origin;  // centres relative to B's c.g., as in chainContact
   ContactAverage average;
   for (int k = 0; k < a.chain->size(); ++k) {

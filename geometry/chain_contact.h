@@ -38,6 +38,39 @@ struct ElementContact {
 // only if the bodies approach along it).
 Vec3 chainFallbackNormal(const Vec3& originA, const Vec3& originB, double lengthScale);
 
+namespace chain_detail {
+
+inline double lengthScale(const ChainPlacement& a, const ChainPlacement& b) {
+  return a.chain->maxRadius + b.chain->maxRadius;
+}
+
+// chainFallbackNormal costs a square root and a division, and only coincident sphere centres
+// use it: computed on first need. spherePairContact takes the fallback when |R| is at most
+// kCoincidentCenters of the summed radii; asking for it from twice that (in |R|^2, which
+// rounds differently from |R|) on means the value is always there when it is used.
+class LazyFallback {
+ public:
+  LazyFallback(const Vec3& originA, const Vec3& originB, double scale)
+      : originA_(originA), originB_(originB), scale_(scale) {}
+  const Vec3& get(const Vec3& separation, double radiusSum) {
+    const double near = 2.0 * tolerance::kCoincidentCenters * radiusSum;
+    if (!ready_ && separation.squaredNorm() <= near * near) {
+      normal_ = chainFallbackNormal(originA_, originB_, scale_);
+      ready_ = true;
+    }
+    return normal_;  // +z until computed: unused then, as |R| is above the threshold
+  }
+
+ private:
+  const Vec3& originA_;
+  const Vec3& originB_;
+  double scale_;
+  Vec3 normal_ = Vec3::UnitZ();
+  bool ready_ = false;
+};
+
+}  // namespace chain_detail
+
 // One sphere each (spheres, the commonest bodies of a large scene): the one pair of [8]-[11],
 // by the operations of the all-pairs loop's average of one pair (so the same bits), without
 // the axial frame and the culls. chainContact takes it for two one-sphere chains; the
@@ -51,15 +84,9 @@ inline std::optional<ElementContact> singleSpheresContact(const ChainPlacement& 
   const Vec3 separation = centerA - centerB;
   const double reach = ra + rb;
   if (separation.squaredNorm() > reach * reach) return std::nullopt;  // [9]
-  // chainFallbackNormal costs a square root and a division and serves only coincident
-  // centres: formed from twice spherePairContact's threshold on (in |R|^2, which rounds
-  // otherwise than |R|), so it is there whenever it is used.
-  const double near = 2.0 * tolerance::kCoincidentCenters * reach;
-  const Vec3 fallback = separation.squaredNorm() <= near * near
-                            ? chainFallbackNormal(a.origin, b.origin,
-                                                  a.chain->maxRadius + b.chain->maxRadius)
-                            : Vec3::UnitZ();
-  const SpherePairContact pair = spherePairContact(centerA, ra, centerB, rb, fallback);
+  chain_detail::LazyFallback fallback{a.origin, b.origin, chain_detail::lengthScale(a, b)};
+  const SpherePairContact pair =
+      spherePairContact(centerA, ra, centerB, rb, fallback.get(separation, reach));
   // The average of one pair (ContactAverage): its sums start at +0, hence the additions.
   ElementContact contact;
   contact.pointFromB = Vec3::Zero() + pair.point;
