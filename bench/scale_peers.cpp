@@ -17,6 +17,15 @@
 
 namespace scatter::bench {
 
+namespace {
+
+// Pose set k of the scene into a method's states (the same bodies, in the same order).
+void copyPoseSet(const ScaleScene& scene, int poseSet, std::vector<BodyState>& states) {
+  std::copy(scene.states[poseSet].begin(), scene.states[poseSet].end(), states.begin());
+}
+
+}  // namespace
+
 std::size_t heapInUse() {
   const struct mallinfo2 m = mallinfo2();
   return m.uordblks + m.hblkhd;
@@ -41,7 +50,7 @@ ScatterStep::ScatterStep(const ScaleScene& scene, int n, const CollisionSettings
 }
 
 void ScatterStep::pose(int poseSet) {
-  std::copy(scene_.states[poseSet].begin(), scene_.states[poseSet].end(), states_.begin());
+  copyPoseSet(scene_, poseSet, states_);
 }
 
 void ScatterStep::step() {
@@ -123,7 +132,7 @@ void FclStep<Manager>::placeAll() {
 
 template <class Manager>
 void FclStep<Manager>::pose(int poseSet) {
-  std::copy(scene_.states[poseSet].begin(), scene_.states[poseSet].end(), states_.begin());
+  copyPoseSet(scene_, poseSet, states_);
 }
 
 template <class Manager>
@@ -186,7 +195,7 @@ BulletStep::~BulletStep() {
 }
 
 void BulletStep::pose(int poseSet) {
-  std::copy(scene_.states[poseSet].begin(), scene_.states[poseSet].end(), states_.begin());
+  copyPoseSet(scene_, poseSet, states_);
 }
 
 void BulletStep::placeAll() {
