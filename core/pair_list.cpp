@@ -96,11 +96,9 @@ bool PairList::holds(CenterArray centers, RadiusArray radii, ThreadPool* pool) c
     spreads[k] = spreadOf(k * kCheckBlock, std::min(n, (k + 1) * kCheckBlock), centers, radii);
   });
   // min and max are exact, so any grouping of the blocks gives the same verdict.
-  double lo[3], hi[3];
-  for (int axis = 0; axis < 3; ++axis) {
-    lo[axis] = std::numeric_limits<double>::infinity();
-    hi[axis] = -std::numeric_limits<double>::infinity();
-  }
+  DisplacementSpread all;
+  double (&lo)[3] = all.lo;
+  double (&hi)[3] = all.hi;
   for (const DisplacementSpread& s : spreads) {
     if (!s.ok) return false;
     for (int axis = 0; axis < 3; ++axis) {
