@@ -194,12 +194,13 @@ void BM_Overhead_HostStep(benchmark::State& state) {
   const Vec3 gravity(0, 0, -9.81);
   double integrateSeconds = 0, collideSeconds = 0;
   long contacts = 0;
+  CollisionReport report;
   using Clock = std::chrono::steady_clock;
   for (auto _ : state) {
     const auto t0 = Clock::now();
     for (int i = 0; i < n; ++i) integrateBody(states[i], scene.mass, gravity, 1e-3);
     const auto t1 = Clock::now();
-    const CollisionReport report = service.collide(states);
+    service.collide(states, report);
     const auto t2 = Clock::now();
     integrateSeconds += std::chrono::duration<double>(t1 - t0).count();
     collideSeconds += std::chrono::duration<double>(t2 - t1).count();

@@ -32,9 +32,8 @@ std::size_t heapInUse() {
 }
 
 // The service with the scene's bodies, warmed by a step on each pose set (ending on set 0): the
-// scratch is sized, and the heap has once held a step's report (the first report of 10^6
-// spheres, 30 MB of contacts, is mapped fresh, a page fault per 4 kB: 110 ms on the VM, which a
-// host pays once, not every step).
+// scratch and the reused report are sized (a fresh report of 10^6 spheres, 30 MB of contacts,
+// is fresh memory, a page fault per 4 kB: 20 ms a step on the VM when every step makes one).
 ScatterStep::ScatterStep(const ScaleScene& scene, int n, const CollisionSettings& settings)
     : scene_(scene) {
   const std::size_t heapBefore = heapInUse();
@@ -43,9 +42,9 @@ ScatterStep::ScatterStep(const ScaleScene& scene, int n, const CollisionSettings
   service_->reserveBodies(n);
   for (int i = 0; i < n; ++i) service_->addBody(scene.shape, scene.mass);
   states_ = scene.states[1];
-  service_->collide(states_);
+  service_->collide(states_, report_);
   states_ = scene.states[0];
-  service_->collide(states_);
+  service_->collide(states_, report_);
   heapBytes_ = heapInUse() - heapBefore - states_.capacity() * sizeof(BodyState);
 }
 
@@ -54,9 +53,9 @@ void ScatterStep::pose(int poseSet) {
 }
 
 void ScatterStep::step() {
-  const CollisionReport report = service_->collide(states_);
-  contacts_ = static_cast<long>(report.contacts.size());
-  impulses_ = static_cast<long>(report.impulses.size());
+  service_->collide(states_, report_);
+  contacts_ = static_cast<long>(report_.contacts.size());
+  impulses_ = static_cast<long>(report_.impulses.size());
 }
 
 void PeerPairs::test(int i, int j) {

@@ -42,6 +42,7 @@ class ScatterStep {
   const ScaleScene& scene_;
   std::vector<BodyState> states_;
   std::unique_ptr<CollisionService> service_;
+  CollisionReport report_;  // reused from step to step, as a host would
   std::size_t heapBytes_ = 0;
   long contacts_ = 0, impulses_ = 0;
 };

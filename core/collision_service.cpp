@@ -235,13 +235,19 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
   return contacts;
 }
 
+void CollisionService::findContacts(std::span<const BodyState> states,
+                                    std::vector<Contact>& contacts,
+                                    HierarchyCounters* countersOut) const {
+  contacts.clear();
+  findContactsWith(states, countersOut, {}, contacts);
+}
+
 void CollisionService::findContactsWith(std::span<const BodyState> states,
                                         HierarchyCounters* countersOut,
                                         std::span<BodyState> resolving,
                                         std::vector<Contact>& contacts, bool deferJoin) const {
   const int n = bodyCount();
-  if (static_cast<int>(states.size()) != n)
-    throw std::invalid_argument("findContacts: one state per registered body expected");
+  requireOneStatePerBody(states.size());
   const HierarchySwitches& on = settings_.switches;
   const bool withLevers = !resolving.empty();
   Scratch& s = scratch();
@@ -495,6 +501,11 @@ void CollisionService::joinChunkContacts(const Scratch& s, std::vector<Contact>&
     contacts.insert(contacts.end(), s.chunks[k].contacts.begin(), s.chunks[k].contacts.end());
 }
 
+void CollisionService::requireOneStatePerBody(std::size_t stateCount) const {
+  if (stateCount != typeOf_.size())
+    throw std::invalid_argument("findContacts: one state per registered body expected");
+}
+
 ContactLever CollisionService::contactLeverOf(const Contact& contact,
                                               std::span<const BodyState> states) const {
   const MassProperties& massA = massProperties(contact.bodyA);
@@ -526,6 +537,17 @@ double CollisionService::medianBoundingRadius() const {
 
 CollisionReport CollisionService::collide(std::span<BodyState> states) {
   CollisionReport report;
+  collide(states, report);
+  return report;
+}
+
+void CollisionService::collide(std::span<BodyState> states, CollisionReport& report) {
+  requireOneStatePerBody(states.size());  // before the report is touched
+  // report.impulses keeps its length until the sort below writes all of it (growing it from
+  // empty would first write every element once more).
+  report.contacts.clear();
+  report.sweeps = 0;
+  report.sweepLimitReached = false;
   findContactsWith(states, &report.counters, states, report.contacts, /*deferJoin=*/true);
   totals_ += report.counters;
 
@@ -547,7 +569,10 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
     for (AppliedImpulse& a : chunk.impulses) a.contactIndex += contactsBefore[k];
   }
   const auto joinedCount = static_cast<std::size_t>(contactsBefore[chunkCount]);
-  if (joinedCount == 0) return report;
+  if (joinedCount == 0) {
+    report.impulses.clear();
+    return;
+  }
   const int maxSweeps = settings_.maxSweeps;
   const double restitution = settings_.restitution;
 
@@ -753,7 +778,7 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
   for (int w = 0; w < sweeps; ++w) start[w + 1] += start[w];
   report.impulses.resize(impulseCount);
   for (const AppliedImpulse& a : byContact) report.impulses[start[a.sweep]++] = a;
-  if (!limitReached) return report;
+  if (!limitReached) return;
 
   // The bound was reached: say whether something still approaches. The levers are formed
   // again as pass 2 formed them (the attitudes have not changed): the same bits.
@@ -765,7 +790,6 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
       break;
     }
   }
-  return report;
 }
 
 }  // namespace scatter

@@ -138,6 +138,9 @@ class CollisionService {
   // service (several services may run at once).
   std::vector<Contact> findContacts(std::span<const BodyState> states,
                                     HierarchyCounters* counters = nullptr) const;
+  // The same into `contacts` (replaced), reusing its capacity.
+  void findContacts(std::span<const BodyState> states, std::vector<Contact>& contacts,
+                    HierarchyCounters* counters = nullptr) const;
 
   // The lever ([24], [35]-[36]) of a contact this service found, as its resolution loop forms
   // it: centredSpheresLever for two centred spheres, else contactLever from the attitudes in
@@ -147,6 +150,11 @@ class CollisionService {
 
   // Finds the contacts and resolves them, updating velocities and angular rates in `states`.
   CollisionReport collide(std::span<BodyState> states);
+  // The same into `report` (replaced: every field is this call's), reusing its vectors'
+  // capacity. For a host that steps many times: a fresh report's arrays are fresh memory, a
+  // page fault per 4 kB on first touch, and at 10^6 spheres (30 MB of contacts) those faults
+  // took 20 of a step's 97 ms on the 2-core VM (docs/performance.md).
+  void collide(std::span<BodyState> states, CollisionReport& report);
 
   // Totals over every collide() call since construction.
   const HierarchyCounters& totalCounters() const { return totals_; }
@@ -175,6 +183,8 @@ class CollisionService {
   // The chunks' contacts, in chunk order, appended to `contacts` (`count` of them in all).
   static void joinChunkContacts(const Scratch& s, std::vector<Contact>& contacts,
                                 std::size_t count);
+  // Throws std::invalid_argument unless there is one state per registered body.
+  void requireOneStatePerBody(std::size_t stateCount) const;
   double medianBoundingRadius() const;
 
   CollisionSettings settings_;

@@ -145,8 +145,9 @@ SimulationResult runSimulation(CollisionService& service, std::vector<BodyState>
   result.initial = systemTotals(service, states, settings.gravity);
   observer.onOutput(0.0, states);
 
+  CollisionReport report;  // one for every step: its arrays stay allocated
   auto check = [&](double time) {
-    CollisionReport report = service.collide(states);
+    service.collide(states, report);
     result.impulses += static_cast<std::int64_t>(report.impulses.size());
     if (report.sweepLimitReached) ++result.sweepLimitHits;
     result.counters += report.counters;

@@ -74,10 +74,11 @@ Scene mixedScene(std::uint32_t seed, int n, int clusters) {
   return s;
 }
 
-CollisionService serviceFor(const Scene& s, int threads) {
+CollisionService serviceFor(const Scene& s, int threads, int maxSweeps = 1000) {
   CollisionSettings settings;
   settings.restitution = 0.8;
   settings.threads = threads;
+  settings.maxSweeps = maxSweeps;
   settings.minBodiesForThreads = 0;  // threads even for these small scenes
   CollisionService service(settings);
   for (std::size_t i = 0; i < s.states.size(); ++i) service.addBody(s.shapes[i], s.masses[i]);
@@ -316,6 +317,65 @@ TEST(CollisionThreads, SameBitsWithAndWithoutPolling) {
   }
   for (std::size_t i = 0; i < scene.states.size(); ++i)
     ASSERT_TRUE(sameState(results[0][i], results[1][i])) << i;
+}
+
+void expectSameReport(const CollisionReport& r, const CollisionReport& fresh) {
+  ASSERT_EQ(r.contacts.size(), fresh.contacts.size());
+  for (std::size_t k = 0; k < r.contacts.size(); ++k)
+    ASSERT_TRUE(sameContact(r.contacts[k], fresh.contacts[k])) << "contact " << k;
+  ASSERT_EQ(r.impulses.size(), fresh.impulses.size());
+  for (std::size_t k = 0; k < r.impulses.size(); ++k) {
+    const AppliedImpulse &a = r.impulses[k], &b = fresh.impulses[k];
+    ASSERT_TRUE(a.contactIndex == b.contactIndex && a.bodyA == b.bodyA && a.bodyB == b.bodyB &&
+                a.sweep == b.sweep && sameBits(&a.impulse, &b.impulse, sizeof(double)) &&
+                sameBits(&a.approachSpeed, &b.approachSpeed, sizeof(double)))
+        << "impulse " << k;
+  }
+  EXPECT_EQ(r.sweeps, fresh.sweeps);
+  EXPECT_EQ(r.sweepLimitReached, fresh.sweepLimitReached);
+  for (auto [x, y] : {std::pair{r.counters.broadphase, fresh.counters.broadphase},
+                      std::pair{r.counters.relativeDistance, fresh.counters.relativeDistance},
+                      std::pair{r.counters.orientation, fresh.counters.orientation},
+                      std::pair{r.counters.element, fresh.counters.element}}) {
+    EXPECT_EQ(x.pairsIn, y.pairsIn);
+    EXPECT_EQ(x.pairsPassed, y.pairsPassed);
+  }
+}
+
+// A report (and a contact list) handed back step after step holds only its last step: the
+// same bits as a fresh one, through a step with many contacts, one with none (the bodies 100x
+// further apart), one that ends at the sweep bound and one that does not, on one thread (the
+// contacts written in place) and on three (joined from the chunks).
+TEST(CollisionThreads, AReusedReportHoldsOnlyItsOwnStep) {
+  const Scene scene = mixedScene(5107, 3000, 1);
+  std::vector<BodyState> apart = scene.states;
+  for (BodyState& b : apart) b.positionInertial *= 100.0;
+  for (int threads : {1, 3}) {
+    SCOPED_TRACE(threads);
+    CollisionService reusing = serviceFor(scene, threads), fresh = serviceFor(scene, threads);
+    CollisionService reusingBounded = serviceFor(scene, threads, 1);
+    CollisionService freshBounded = serviceFor(scene, threads, 1);
+    CollisionReport report;
+    std::vector<Contact> contacts;
+    for (int step = 0; step < 6; ++step) {
+      SCOPED_TRACE(step);
+      const std::vector<BodyState>& poses = step % 3 == 1 ? apart : scene.states;
+      const bool bounded = step == 2;  // one sweep: some contact still approaches
+      std::vector<BodyState> a = poses, b = poses;
+      (bounded ? reusingBounded : reusing).collide(a, report);
+      const CollisionReport expected = (bounded ? freshBounded : fresh).collide(b);
+      EXPECT_EQ(expected.sweepLimitReached, bounded);
+      if (step % 3 == 1) EXPECT_TRUE(expected.contacts.empty());
+      else EXPECT_GT(expected.impulses.size(), 50u);
+      expectSameReport(report, expected);
+      for (std::size_t i = 0; i < a.size(); ++i) ASSERT_TRUE(sameState(a[i], b[i])) << i;
+      reusing.findContacts(poses, contacts);
+      const std::vector<Contact> found = fresh.findContacts(poses);
+      ASSERT_EQ(contacts.size(), found.size());
+      for (std::size_t k = 0; k < contacts.size(); ++k)
+        ASSERT_TRUE(sameContact(contacts[k], found[k])) << "contact " << k;
+    }
+  }
 }
 
 // 3000 bodies of 2 shapes and 3 masses hold 6 interned entries and a 4-byte index each; every
