@@ -27,10 +27,11 @@ int main() {
 
   const double dt = 1e-5;
   int impulses = 0;
+  CollisionReport report;  // handed back every step: its arrays are allocated once
   for (double t = 0; t < 0.01; t += dt) {
     for (int i = 0; i < n; ++i)  // the host's 6DOF step (here the CLI's own integrator)
       integrateBody(states[i], service.massProperties(i), Vec3::Zero(), dt);
-    const CollisionReport report = service.collide(states);  // velocities updated in place
+    service.collide(states, report);  // velocities updated in place
     for (const AppliedImpulse& j : report.impulses) {
       const Contact& c = report.contacts[j.contactIndex];
       std::printf("t = %.5f s: bodies %d and %d, G = %.6f N s at z = %.5f m\n", t, c.bodyA,
