@@ -12,6 +12,7 @@
 // service_bytes_per_body: what CollisionService::memory() counts (records, interned tables,
 // kept scratch). BM_Paired_Step runs the methods side by side, step by step, for the ratios.
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <array>
@@ -37,16 +38,31 @@ void reportStep(benchmark::State& state, int n, std::size_t heapBytes, long cont
   state.counters["contacts"] = static_cast<double>(contacts);
 }
 
+long minorPageFaults() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_minflt;
+}
+
+// faults_per_step: minor page faults in the steps (first touches of fresh memory), which the
+// VM charged about 2.7 us each.
 template <class Method>
 void runSteps(benchmark::State& state, Method& method) {
   int poseSet = 1;
+  long faults = 0;
   for (auto _ : state) {
     state.PauseTiming();
     method.pose(poseSet);
     poseSet ^= 1;
+    const long faultsBefore = minorPageFaults();
     state.ResumeTiming();
     method.step();
+    state.PauseTiming();
+    faults += minorPageFaults() - faultsBefore;
+    state.ResumeTiming();
   }
+  state.counters["faults_per_step"] =
+      static_cast<double>(faults) / static_cast<double>(state.iterations());
 }
 
 void BM_Step_Scatter(benchmark::State& state) {
