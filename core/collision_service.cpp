@@ -28,14 +28,19 @@ constexpr int kSphereBlock = 8192;
 constexpr int kAllPairsRows = 64;
 constexpr std::size_t kPrefetchAhead = 8;  // candidate pairs
 
-// A state's 112 bytes span two or three cache lines: all of them, as the resolution reads its
-// last bytes (the angular rate). kWrite: 1 where the state will be written.
+// Every cache line of an object: a byte every 64 from its first, and its last, so whatever its
+// alignment (a state's 112 bytes span two or three lines, and the resolution reads its last
+// bytes, the angular rate). kWrite: 1 where it will be written.
+template <int kWrite = 0, class T>
+void prefetchLines(const T* object) {
+  const char* bytes = reinterpret_cast<const char*>(object);
+  for (std::size_t offset = 0; offset < sizeof(T); offset += 64)
+    __builtin_prefetch(bytes + offset, kWrite);
+  __builtin_prefetch(bytes + sizeof(T) - 1, kWrite);
+}
 template <int kWrite>
 void prefetchState(const BodyState& state) {
-  const char* bytes = reinterpret_cast<const char*>(&state);
-  __builtin_prefetch(bytes, kWrite);
-  __builtin_prefetch(bytes + 64, kWrite);
-  __builtin_prefetch(bytes + sizeof(BodyState) - 1, kWrite);
+  prefetchLines<kWrite>(&state);
 }
 
 }  // namespace
@@ -708,12 +713,17 @@ void CollisionService::collide(std::span<BodyState> states, CollisionReport& rep
           const auto [index, bodies] = group.contacts[q];
           const auto [a, b] = bodies;
           if (sweep == 0 && o + kPrefetchAhead < count) {
+            // Everything sweep 0 reads of the contact a few ahead: at 10^6 spheres none of it
+            // is in cache, and the lever's last lines and the stamps, fetched on demand, cost
+            // 3 of the sweeps' 21 ms.
             const int ahead = order[o + kPrefetchAhead];
             const Scratch::ClusteredContact& next = group.contacts[ahead];
             prefetchState<1>(states[next.bodies.first]);
             prefetchState<1>(states[next.bodies.second]);
+            __builtin_prefetch(&changedAt[next.bodies.first], 1);
+            __builtin_prefetch(&changedAt[next.bodies.second], 1);
             __builtin_prefetch(&report.contacts[next.index].normalInertial);
-            __builtin_prefetch(group.levers[ahead]);
+            prefetchLines(group.levers[ahead]);
           }
           if (sweep > 0 && clock < kClockLimit && changedAt[a] <= group.evaluatedAt[q] &&
               changedAt[b] <= group.evaluatedAt[q])
