@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 #include "core/broadphase.h"
@@ -74,6 +75,7 @@ struct CollisionService::Scratch {
     std::vector<Contact> contacts;
     std::vector<ContactLever> levers;  // collide(): per clustered contact (an isolated one's
                                        // lever lives only while it is resolved)
+    std::vector<CentredSpheresLever> sphereLevers;  // instead, in a scene of centred spheres
     HierarchyCounters counters;
     // collide(): the isolated contacts' impulses, and the other contacts (index within the
     // chunk until collide() adds the contacts of the chunks before; bodies side by side, for
@@ -92,6 +94,7 @@ struct CollisionService::Scratch {
     // In contact order; (bodyA, bodyB) side by side is what the skip test of every sweep reads.
     std::vector<ClusteredContact> contacts;
     std::vector<const ContactLever*> levers;
+    std::vector<const CentredSpheresLever*> sphereLevers;  // instead (centredSpheresOnly)
     std::vector<int> evaluatedAt;
     // The islands as lists of positions in the arrays above, each in contact order: the first
     // position of each island, each position's next in its island (-1: the last), and the
@@ -107,6 +110,9 @@ struct CollisionService::Scratch {
   // Per body: its near pairs (pass 1 of a collide()), then the union-find's parents, then the
   // impulse sweeps' stamps.
   std::vector<int> changedAt;
+  // Every body type a centred sphere (set by findContactsWith): the clustered contacts keep
+  // CentredSpheresLevers, their normals inside, instead of ContactLevers.
+  bool centredSpheresOnly = false;
 
   ThreadPool* poolFor(int threads, int spinMicroseconds) {
     if (threads <= 1) return nullptr;
@@ -215,6 +221,7 @@ ServiceMemory CollisionService::memory() const {
       m.stepScratch += g.contacts.capacity() * sizeof(Scratch::ClusteredContact) +
                        g.evaluatedAt.capacity() * sizeof(int) +
                        g.levers.capacity() * sizeof(const ContactLever*) +
+                       g.sphereLevers.capacity() * sizeof(const CentredSpheresLever*) +
                        (g.islandFirst.capacity() + g.islandNext.capacity() +
                         g.islandOrder.capacity()) * sizeof(int) +
                        g.impulses.capacity() * sizeof(AppliedImpulse);
@@ -223,6 +230,7 @@ ServiceMemory CollisionService::memory() const {
           (c.allPairs.capacity() + c.near.capacity()) * sizeof(BodyPair) +
           c.contacts.capacity() * sizeof(Contact) +
           c.levers.capacity() * sizeof(ContactLever) +
+          c.sphereLevers.capacity() * sizeof(CentredSpheresLever) +
           c.impulses.capacity() * sizeof(AppliedImpulse) +
           c.clustered.capacity() * sizeof(Scratch::ClusteredContact);
   }
@@ -391,12 +399,17 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
   // in the order the join would give, without the copy (0.24 ms at 72,200 spheres).
   const bool direct = pool == nullptr;
   if (direct) contacts.reserve(s.lastContactCount + s.lastContactCount / 8);
+  const bool centredSpheresOnly =
+      std::all_of(types_.begin(), types_.end(),
+                  [&](const BodyType& t) { return shapes_[t.shape]->isCentredSphere; });
+  s.centredSpheresOnly = centredSpheresOnly;
   parallel(chunkCount, [&](int k) {
     Scratch::Chunk& chunk = s.chunks[k];
     chunk.contacts.clear();
     std::vector<Contact>& found = direct ? contacts : chunk.contacts;
     const std::size_t chunkBegin = found.size();
     chunk.levers.clear();
+    chunk.sphereLevers.clear();
     chunk.impulses.clear();
     chunk.clustered.clear();
     chunk.sweeps = 0;
@@ -466,7 +479,10 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
       const int index = static_cast<int>(found.size() - chunkBegin) - 1;  // within the chunk
       if (nearCount[i] != 1 || nearCount[j] != 1) {
         chunk.clustered.push_back({index, {i, j}});
-        chunk.levers.push_back(lever);
+        if (centredSpheresOnly)
+          chunk.sphereLevers.push_back(withNormal(lever, contact.normalInertial));
+        else
+          chunk.levers.push_back(lever);
         continue;
       }
       int sweep = 0;
@@ -605,6 +621,7 @@ void CollisionService::collide(std::span<BodyState> states, CollisionReport& rep
     Scratch::Group& group = s.groups[g];
     group.contacts.clear();
     group.levers.clear();
+    group.sphereLevers.clear();
     group.islandFirst.clear();
     group.islandNext.clear();
   }
@@ -664,7 +681,10 @@ void CollisionService::collide(std::span<BodyState> states, CollisionReport& rep
         if (byIsland) parent[root] = -position - 2;
         group.islandNext.push_back(-1);
         group.contacts.push_back(contact);
-        group.levers.push_back(&s.chunks[k].levers[q]);
+        if (s.centredSpheresOnly)
+          group.sphereLevers.push_back(&s.chunks[k].sphereLevers[q]);
+        else
+          group.levers.push_back(&s.chunks[k].levers[q]);
       }
   };
   // With threads the chunks still hold their contacts (without, pass 2 wrote them in place).
@@ -688,8 +708,18 @@ void CollisionService::collide(std::span<BodyState> states, CollisionReport& rep
   // would skip every contact in each later sweep, so the group runs its islands one after the
   // other, each to the end of its sweeps while its states are in cache: the same evaluations,
   // in the same order within each island, as the sweeps over all the contacts.
-  const auto sweepGroup = [&](int g) {
-    Scratch::Group& group = s.groups[g];
+  // `levers`: the group's ContactLevers (the normal read from the contact) or its
+  // CentredSpheresLevers (the normal inside).
+  const auto sweepIslands = [&](Scratch::Group& group, const auto& levers) {
+    constexpr bool kNormalInLever =
+        std::is_same_v<std::remove_cvref_t<decltype(*levers[0])>, CentredSpheresLever>;
+    const auto evaluate = [&](BodyState& a, BodyState& b, int q, int index) {
+      if constexpr (kNormalInLever)
+        return resolveContactWithLever(a, b, *levers[q], restitution);
+      else
+        return resolveContactWithLever(a, b, *levers[q], report.contacts[index].normalInertial,
+                                       restitution);
+    };
     group.impulses.clear();
     group.sweeps = 0;
     group.limitReached = false;
@@ -722,16 +752,15 @@ void CollisionService::collide(std::span<BodyState> states, CollisionReport& rep
             prefetchState<1>(states[next.bodies.second]);
             __builtin_prefetch(&changedAt[next.bodies.first], 1);
             __builtin_prefetch(&changedAt[next.bodies.second], 1);
-            __builtin_prefetch(&report.contacts[next.index].normalInertial);
-            prefetchLines(group.levers[ahead]);
+            if constexpr (!kNormalInLever)
+              __builtin_prefetch(&report.contacts[next.index].normalInertial);
+            prefetchLines(levers[ahead]);
           }
           if (sweep > 0 && clock < kClockLimit && changedAt[a] <= group.evaluatedAt[q] &&
               changedAt[b] <= group.evaluatedAt[q])
             continue;
           group.evaluatedAt[q] = clock;
-          const ContactImpulse r = resolveContactWithLever(
-              states[a], states[b], *group.levers[q],
-              report.contacts[index].normalInertial, restitution);
+          const ContactImpulse r = evaluate(states[a], states[b], q, index);
           if (!r.applied) continue;
           anyApplied = true;
           if (clock < kClockLimit) ++clock;
@@ -744,6 +773,13 @@ void CollisionService::collide(std::span<BodyState> states, CollisionReport& rep
       }
       begin = end;
     }
+  };
+  const auto sweepGroup = [&](int g) {
+    Scratch::Group& group = s.groups[g];
+    if (s.centredSpheresOnly)
+      sweepIslands(group, group.sphereLevers);
+    else
+      sweepIslands(group, group.levers);
   };
   if (pool)
     pool->parallelFor(groups, sweepGroup);

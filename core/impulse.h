@@ -106,11 +106,57 @@ inline ContactLever centredSpheresLever(const MassProperties& massA, const Vec3&
   return l;
 }
 
+// centredSpheresLever's values with the contact's normal beside them, in one cache line: all
+// that an evaluation of two centred spheres' contact reads besides the velocities (the
+// collision service keeps these for the clustered contacts of a scene of centred spheres; its
+// island sweeps at 10^6 spheres wait on every line they read).
+struct alignas(64) CentredSpheresLever {
+  Vec3 normal = Vec3::UnitZ();  // B's outward normal, B towards A [11]
+  double effectiveInverseMass = 0.0;
+  double inverseMassA = 0.0, inverseMassB = 0.0;
+  double armLengthA = 0.0, armLengthB = 0.0;
+};
+static_assert(sizeof(CentredSpheresLever) == 64, "one cache line");
+
+// `lever` from centredSpheresLever (its arms and J q are zero).
+inline CentredSpheresLever withNormal(const ContactLever& lever, const Vec3& normal) {
+  return {normal, lever.effectiveInverseMass, lever.inverseMassA, lever.inverseMassB,
+          lever.armLengthA, lever.armLengthB};
+}
+
 struct ContactImpulse {
   double approachSpeed = 0.0;  // S before the impulse, m/s
   double impulse = 0.0;        // G, N s (0 when not approaching)
   bool applied = false;
 };
+
+namespace impulse_detail {
+
+// One evaluation, [33] then [36] and [34]-[35], from the lever's parts.
+inline ContactImpulse resolveWithLever(BodyState& a, BodyState& b, const Vec3& armA,
+                                       const Vec3& jqA, const Vec3& armB, const Vec3& jqB,
+                                       double effectiveInverseMass, double inverseMassA,
+                                       double inverseMassB, double armLengthA,
+                                       double armLengthB, const Vec3& normal,
+                                       double restitution) {
+  const Vec3 normalA = -normal;  // [18]
+  const Vec3& normalB = normal;
+  ContactImpulse result;
+  result.approachSpeed = approachSpeed(normalA, a.velocityInertial, armA, a.omegaBody, normalB,
+                                       b.velocityInertial, armB, b.omegaBody);
+  // Separating (or NaN): nothing to do, and no need of the scale (tol x scale >= 0).
+  if (!(result.approachSpeed > 0.0)) return result;
+  const double velocityScale = a.velocityInertial.norm() + b.velocityInertial.norm() +
+                               a.omegaBody.norm() * armLengthA + b.omegaBody.norm() * armLengthB;
+  if (!(result.approachSpeed > tolerance::kApproachSpeed * velocityScale)) return result;
+  result.impulse = (1.0 + restitution) * result.approachSpeed / effectiveInverseMass;
+  result.applied = true;
+  applyImpulse(a, inverseMassA, result.impulse, normalA, jqA);
+  applyImpulse(b, inverseMassB, result.impulse, normalB, jqB);
+  return result;
+}
+
+}  // namespace impulse_detail
 
 // One contact between A and B at `pointInertial` with normal `normal` (B towards A): computes
 // S and, if the pair approaches (S above kApproachSpeed of the pair's velocity scale), applies
@@ -125,22 +171,23 @@ ContactImpulse resolveContact(BodyState& a, const MassProperties& massA, const M
 inline ContactImpulse resolveContactWithLever(BodyState& a, BodyState& b,
                                               const ContactLever& lever, const Vec3& normal,
                                               double restitution) {
-  const Vec3 normalA = -normal;  // [18]
-  const Vec3& normalB = normal;
-  ContactImpulse result;
-  result.approachSpeed = approachSpeed(normalA, a.velocityInertial, lever.armA, a.omegaBody,
-                                       normalB, b.velocityInertial, lever.armB, b.omegaBody);
-  // Separating (or NaN): nothing to do, and no need of the scale (tol x scale >= 0).
-  if (!(result.approachSpeed > 0.0)) return result;
-  const double velocityScale = a.velocityInertial.norm() + b.velocityInertial.norm() +
-                               a.omegaBody.norm() * lever.armLengthA +
-                               b.omegaBody.norm() * lever.armLengthB;
-  if (!(result.approachSpeed > tolerance::kApproachSpeed * velocityScale)) return result;
-  result.impulse = (1.0 + restitution) * result.approachSpeed / lever.effectiveInverseMass;
-  result.applied = true;
-  applyImpulse(a, lever.inverseMassA, result.impulse, normalA, lever.jqA);
-  applyImpulse(b, lever.inverseMassB, result.impulse, normalB, lever.jqB);
-  return result;
+  return impulse_detail::resolveWithLever(a, b, lever.armA, lever.jqA, lever.armB, lever.jqB,
+                                          lever.effectiveInverseMass, lever.inverseMassA,
+                                          lever.inverseMassB, lever.armLengthA,
+                                          lever.armLengthB, normal, restitution);
+}
+
+// The same for two centred spheres: the zero arms and J q of centredSpheresLever still enter
+// [33] and [35] (0 x w and w - G 0 are what the general lever computes, NaN for an infinite w
+// included), so the bits are the general lever's.
+inline ContactImpulse resolveContactWithLever(BodyState& a, BodyState& b,
+                                              const CentredSpheresLever& lever,
+                                              double restitution) {
+  const Vec3 zero = Vec3::Zero();
+  return impulse_detail::resolveWithLever(a, b, zero, zero, zero, zero,
+                                          lever.effectiveInverseMass, lever.inverseMassA,
+                                          lever.inverseMassB, lever.armLengthA,
+                                          lever.armLengthB, lever.normal, restitution);
 }
 
 // The same with the moment arms r_A = c - R_A and r_B = c - R_B (inertial) given [24]: the
