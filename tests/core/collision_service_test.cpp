@@ -10,6 +10,7 @@
 
 #include "core/collision_service.h"
 #include "core/host_integrator.h"
+#include "geometry/chain_contact.h"
 #include "geometry/revolution_profile.h"
 #include "tests/core/test_bodies.h"
 
@@ -240,6 +241,56 @@ TEST(CollisionService, SwitchingOffPrefiltersGivesIdenticalContacts) {
       if (!(mask & 4)) EXPECT_EQ(c.orientation.pairsIn, 0u);
     }
   }
+}
+
+// A scene of centred spheres only (three radii, so three body types) takes its contacts from
+// pass 1: they are the all-pairs loop's [8]-[11] over every pair of positions, bit for bit,
+// arms included, with the stages on or off, on one thread and on three.
+TEST(CollisionService, ASceneOfSpheresFindsTheAllPairsContacts) {
+  Random rng(5201);
+  const std::vector<std::shared_ptr<const Shape>> kinds = {sphereShape(0.05), sphereShape(0.08),
+                                                           sphereShape(0.13)};
+  std::vector<int> kindOf;
+  std::vector<BodyState> states;
+  for (int i = 0; i < 600; ++i) {
+    kindOf.push_back(rng.integer(0, 2));
+    states.push_back(at(rng.inBox(0.9), rng.inBall(2.0)));
+  }
+  std::vector<Contact> reference;
+  for (int i = 0; i < 600; ++i)
+    for (int j = i + 1; j < 600; ++j) {
+      const Vec3 &pi = states[i].positionInertial, &pj = states[j].positionInertial;
+      const auto element = chainContactAllPairs({&kinds[kindOf[i]]->chain, pi, Vec3::UnitX()},
+                                                {&kinds[kindOf[j]]->chain, pj, Vec3::UnitX()});
+      if (element)
+        reference.push_back({i, j, element->point, element->normal, element->depth,
+                             element->touchingPairs, element->pointFromB + (pj - pi),
+                             element->pointFromB});
+    }
+  ASSERT_GT(reference.size(), 100u);
+  for (int threads : {1, 3})
+    for (int mask : {7, 0, 6}) {
+      SCOPED_TRACE(::testing::Message() << threads << " threads, switches " << mask);
+      CollisionSettings settings;
+      settings.threads = threads;
+      settings.minBodiesForThreads = 1;
+      settings.switches = {(mask & 1) != 0, (mask & 2) != 0, (mask & 4) != 0};
+      CollisionService service(settings);
+      for (int kind : kindOf) service.addBody(kinds[kind], testing::solidSphereMass(1.0, 0.1));
+      HierarchyCounters counters;
+      const std::vector<Contact> contacts = service.findContacts(states, &counters);
+      ASSERT_TRUE(sameContacts(contacts, reference));
+      for (std::size_t k = 0; k < contacts.size(); ++k)
+        ASSERT_TRUE(sameBits(contacts[k].armA.data(), reference[k].armA.data(), 3) &&
+                    sameBits(contacts[k].armB.data(), reference[k].armB.data(), 3))
+            << k;
+      EXPECT_EQ(counters.element.pairsPassed, reference.size());
+      EXPECT_EQ(counters.orientation.pairsIn, 0u);
+      if (mask & 2)
+        EXPECT_EQ(counters.element.pairsIn, counters.relativeDistance.pairsPassed);
+      std::vector<BodyState> moved = states;
+      EXPECT_TRUE(sameContacts(service.collide(moved).contacts, reference));
+    }
 }
 
 // Same input, same output, bit for bit: contacts, impulses, every state.
