@@ -94,7 +94,7 @@ struct CollisionService::Scratch {
     // In contact order; (bodyA, bodyB) side by side is what the skip test of every sweep reads.
     std::vector<ClusteredContact> contacts;
     std::vector<const ContactLever*> levers;
-    std::vector<const CentredSpheresLever*> sphereLevers;  // instead (centredSpheresOnly)
+    std::vector<const CentredSpheresLever*> sphereLevers;  // instead (centredSpheresOnly())
     std::vector<int> evaluatedAt;
     // The islands as lists of positions in the arrays above, each in contact order: the first
     // position of each island, each position's next in its island (-1: the last), and the
@@ -110,9 +110,6 @@ struct CollisionService::Scratch {
   // Per body: its near pairs (pass 1 of a collide()), then the union-find's parents, then the
   // impulse sweeps' stamps.
   std::vector<int> changedAt;
-  // Every body type a centred sphere (set by findContactsWith): the clustered contacts keep
-  // CentredSpheresLevers, their normals inside, instead of ContactLevers.
-  bool centredSpheresOnly = false;
 
   ThreadPool* poolFor(int threads, int spinMicroseconds) {
     if (threads <= 1) return nullptr;
@@ -399,10 +396,7 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
   // in the order the join would give, without the copy (0.24 ms at 72,200 spheres).
   const bool direct = pool == nullptr;
   if (direct) contacts.reserve(s.lastContactCount + s.lastContactCount / 8);
-  const bool centredSpheresOnly =
-      std::all_of(types_.begin(), types_.end(),
-                  [&](const BodyType& t) { return shapes_[t.shape]->isCentredSphere; });
-  s.centredSpheresOnly = centredSpheresOnly;
+  const bool spheresOnly = centredSpheresOnly();
   parallel(chunkCount, [&](int k) {
     Scratch::Chunk& chunk = s.chunks[k];
     chunk.contacts.clear();
@@ -479,7 +473,7 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
       const int index = static_cast<int>(found.size() - chunkBegin) - 1;  // within the chunk
       if (nearCount[i] != 1 || nearCount[j] != 1) {
         chunk.clustered.push_back({index, {i, j}});
-        if (centredSpheresOnly)
+        if (spheresOnly)
           chunk.sphereLevers.push_back(withNormal(lever, contact.normalInertial));
         else
           chunk.levers.push_back(lever);
@@ -520,6 +514,11 @@ void CollisionService::joinChunkContacts(const Scratch& s, std::vector<Contact>&
   contacts.reserve(count);
   for (int k = 0; k < s.chunksUsed; ++k)
     contacts.insert(contacts.end(), s.chunks[k].contacts.begin(), s.chunks[k].contacts.end());
+}
+
+bool CollisionService::centredSpheresOnly() const {
+  return std::all_of(types_.begin(), types_.end(),
+                     [&](const BodyType& t) { return shapes_[t.shape]->isCentredSphere; });
 }
 
 void CollisionService::requireOneStatePerBody(std::size_t stateCount) const {
@@ -644,6 +643,7 @@ void CollisionService::collide(std::span<BodyState> states, CollisionReport& rep
     __builtin_prefetch(&parent[a], 1);
     __builtin_prefetch(&parent[b], 1);
   };
+  const bool spheresOnly = centredSpheresOnly();
   const auto dealIslands = [&] {
     if (byIsland) {
       parent.resize(static_cast<std::size_t>(n));
@@ -681,7 +681,7 @@ void CollisionService::collide(std::span<BodyState> states, CollisionReport& rep
         if (byIsland) parent[root] = -position - 2;
         group.islandNext.push_back(-1);
         group.contacts.push_back(contact);
-        if (s.centredSpheresOnly)
+        if (spheresOnly)
           group.sphereLevers.push_back(&s.chunks[k].sphereLevers[q]);
         else
           group.levers.push_back(&s.chunks[k].levers[q]);
@@ -776,7 +776,7 @@ void CollisionService::collide(std::span<BodyState> states, CollisionReport& rep
   };
   const auto sweepGroup = [&](int g) {
     Scratch::Group& group = s.groups[g];
-    if (s.centredSpheresOnly)
+    if (spheresOnly)
       sweepIslands(group, group.sphereLevers);
     else
       sweepIslands(group, group.levers);

@@ -185,6 +185,9 @@ class CollisionService {
                                 std::size_t count);
   // Throws std::invalid_argument unless there is one state per registered body.
   void requireOneStatePerBody(std::size_t stateCount) const;
+  // Every body type a centred sphere: the clustered contacts keep CentredSpheresLevers, their
+  // normals inside, instead of ContactLevers.
+  bool centredSpheresOnly() const;
   double medianBoundingRadius() const;
 
   CollisionSettings settings_;
