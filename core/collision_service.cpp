@@ -743,9 +743,9 @@ void CollisionService::collide(std::span<BodyState> states, CollisionReport& rep
           const auto [index, bodies] = group.contacts[q];
           const auto [a, b] = bodies;
           if (sweep == 0 && o + kPrefetchAhead < count) {
-            // Everything sweep 0 reads of the contact a few ahead: at 10^6 spheres none of it
-            // is in cache, and the lever's last lines and the stamps, fetched on demand, cost
-            // 3 of the sweeps' 21 ms.
+            // Everything sweep 0 reads of the contact a few ahead: at 10^6 bodies none of it
+            // is in cache. A ContactLever spans three or four lines; its last ones and the
+            // stamps, fetched on demand, cost 3 of the sweeps' 21 ms at 10^6 spheres.
             const int ahead = order[o + kPrefetchAhead];
             const Scratch::ClusteredContact& next = group.contacts[ahead];
             prefetchState<1>(states[next.bodies.first]);

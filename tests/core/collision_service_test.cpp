@@ -243,9 +243,9 @@ TEST(CollisionService, SwitchingOffPrefiltersGivesIdenticalContacts) {
   }
 }
 
-// A scene of centred spheres only (three radii, so three body types) takes its contacts from
-// pass 1: they are the all-pairs loop's [8]-[11] over every pair of positions, bit for bit,
-// arms included, with the stages on or off, on one thread and on three.
+// A scene of centred spheres only (three radii, so three body types; its clustered contacts
+// keep CentredSpheresLevers) finds the all-pairs loop's contacts [8]-[11] over every pair of
+// positions, bit for bit, arms included, with the stages on or off, on one thread and on three.
 TEST(CollisionService, ASceneOfSpheresFindsTheAllPairsContacts) {
   Random rng(5201);
   const std::vector<std::shared_ptr<const Shape>> kinds = {sphereShape(0.05), sphereShape(0.08),
