@@ -85,6 +85,34 @@ CollisionService serviceFor(const Scene& s, int threads, int maxSweeps = 1000) {
   return service;
 }
 
+void expectSameContacts(const std::vector<Contact>& a, const std::vector<Contact>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k)
+    ASSERT_TRUE(sameContact(a[k], b[k])) << "contact " << k;
+}
+
+// Every field of two reports, bit for bit.
+void expectSameReport(const CollisionReport& r, const CollisionReport& fresh) {
+  expectSameContacts(r.contacts, fresh.contacts);
+  ASSERT_EQ(r.impulses.size(), fresh.impulses.size());
+  for (std::size_t k = 0; k < r.impulses.size(); ++k) {
+    const AppliedImpulse &a = r.impulses[k], &b = fresh.impulses[k];
+    ASSERT_TRUE(a.contactIndex == b.contactIndex && a.bodyA == b.bodyA && a.bodyB == b.bodyB &&
+                a.sweep == b.sweep && sameBits(&a.impulse, &b.impulse, sizeof(double)) &&
+                sameBits(&a.approachSpeed, &b.approachSpeed, sizeof(double)))
+        << "impulse " << k;
+  }
+  EXPECT_EQ(r.sweeps, fresh.sweeps);
+  EXPECT_EQ(r.sweepLimitReached, fresh.sweepLimitReached);
+  for (auto [x, y] : {std::pair{r.counters.broadphase, fresh.counters.broadphase},
+                      std::pair{r.counters.relativeDistance, fresh.counters.relativeDistance},
+                      std::pair{r.counters.orientation, fresh.counters.orientation},
+                      std::pair{r.counters.element, fresh.counters.element}}) {
+    EXPECT_EQ(x.pairsIn, y.pairsIn);
+    EXPECT_EQ(x.pairsPassed, y.pairsPassed);
+  }
+}
+
 void expectSameForAllThreadCounts(const Scene& scene) {
   std::vector<BodyState> reference = scene.states;
   CollisionService one = serviceFor(scene, 1);
@@ -96,20 +124,7 @@ void expectSameForAllThreadCounts(const Scene& scene) {
     CollisionService many = serviceFor(scene, threads);
     for (int step = 0; step < 2; ++step) {  // a second step reuses the scratch and the pool
       std::vector<BodyState> states = scene.states;
-      const CollisionReport r = many.collide(states);
-      ASSERT_EQ(r.contacts.size(), r1.contacts.size());
-      for (std::size_t k = 0; k < r.contacts.size(); ++k)
-        ASSERT_TRUE(sameContact(r.contacts[k], r1.contacts[k])) << "contact " << k;
-      ASSERT_EQ(r.impulses.size(), r1.impulses.size());
-      for (std::size_t k = 0; k < r.impulses.size(); ++k) {
-        EXPECT_EQ(r.impulses[k].contactIndex, r1.impulses[k].contactIndex);
-        EXPECT_EQ(r.impulses[k].sweep, r1.impulses[k].sweep);
-        EXPECT_TRUE(sameBits(&r.impulses[k].impulse, &r1.impulses[k].impulse, sizeof(double)));
-      }
-      EXPECT_EQ(r.sweeps, r1.sweeps);
-      EXPECT_EQ(r.counters.relativeDistance.pairsIn, r1.counters.relativeDistance.pairsIn);
-      EXPECT_EQ(r.counters.orientation.pairsPassed, r1.counters.orientation.pairsPassed);
-      EXPECT_EQ(r.counters.element.pairsPassed, r1.counters.element.pairsPassed);
+      expectSameReport(many.collide(states), r1);
       for (std::size_t i = 0; i < states.size(); ++i)
         ASSERT_TRUE(sameState(states[i], reference[i])) << "body " << i;
     }
@@ -319,29 +334,6 @@ TEST(CollisionThreads, SameBitsWithAndWithoutPolling) {
     ASSERT_TRUE(sameState(results[0][i], results[1][i])) << i;
 }
 
-void expectSameReport(const CollisionReport& r, const CollisionReport& fresh) {
-  ASSERT_EQ(r.contacts.size(), fresh.contacts.size());
-  for (std::size_t k = 0; k < r.contacts.size(); ++k)
-    ASSERT_TRUE(sameContact(r.contacts[k], fresh.contacts[k])) << "contact " << k;
-  ASSERT_EQ(r.impulses.size(), fresh.impulses.size());
-  for (std::size_t k = 0; k < r.impulses.size(); ++k) {
-    const AppliedImpulse &a = r.impulses[k], &b = fresh.impulses[k];
-    ASSERT_TRUE(a.contactIndex == b.contactIndex && a.bodyA == b.bodyA && a.bodyB == b.bodyB &&
-                a.sweep == b.sweep && sameBits(&a.impulse, &b.impulse, sizeof(double)) &&
-                sameBits(&a.approachSpeed, &b.approachSpeed, sizeof(double)))
-        << "impulse " << k;
-  }
-  EXPECT_EQ(r.sweeps, fresh.sweeps);
-  EXPECT_EQ(r.sweepLimitReached, fresh.sweepLimitReached);
-  for (auto [x, y] : {std::pair{r.counters.broadphase, fresh.counters.broadphase},
-                      std::pair{r.counters.relativeDistance, fresh.counters.relativeDistance},
-                      std::pair{r.counters.orientation, fresh.counters.orientation},
-                      std::pair{r.counters.element, fresh.counters.element}}) {
-    EXPECT_EQ(x.pairsIn, y.pairsIn);
-    EXPECT_EQ(x.pairsPassed, y.pairsPassed);
-  }
-}
-
 // A report (and a contact list) handed back step after step holds only its last step: the
 // same bits as a fresh one, through a step with many contacts, one with none (the bodies 100x
 // further apart), one that ends at the sweep bound and one that does not, on one thread (the
@@ -370,10 +362,7 @@ TEST(CollisionThreads, AReusedReportHoldsOnlyItsOwnStep) {
       expectSameReport(report, expected);
       for (std::size_t i = 0; i < a.size(); ++i) ASSERT_TRUE(sameState(a[i], b[i])) << i;
       reusing.findContacts(poses, contacts);
-      const std::vector<Contact> found = fresh.findContacts(poses);
-      ASSERT_EQ(contacts.size(), found.size());
-      for (std::size_t k = 0; k < contacts.size(); ++k)
-        ASSERT_TRUE(sameContact(contacts[k], found[k])) << "contact " << k;
+      expectSameContacts(contacts, fresh.findContacts(poses));
     }
   }
 }
