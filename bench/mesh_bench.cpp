@@ -42,6 +42,7 @@
 #include "core/mesh_body.h"
 #include "geometry/fcl_geometry.h"
 #include "geometry/orientation_test.h"
+#include "geometry/orientation_test_batch.h"
 #include "geometry/relative_distance_test.h"
 #include "io/mesh_import.h"
 
@@ -848,8 +849,8 @@ void BM_Paired_ServiceOverhead(benchmark::State& state) {
   for (const MeshPair& p : pairs)
     poses.push_back({FclPose{p.a.position, p.a.rotation}, FclPose{p.b.position, p.b.rotation}});
   const fcl::CollisionGeometryd* model = fineBvh(BvhKind::kObbRss).get();
-  std::array<double, 3> seconds{};
-  runPaired<3>(state,
+  std::array<double, 4> seconds{};
+  runPaired<4>(state,
                {[&] {
                   std::size_t n = 0;
                   for (const auto& s : states) n += service.findContacts(s).size();
@@ -873,7 +874,10 @@ BENCHMARK(BM_Paired_ServiceOverhead)->ArgName("mix")->Arg(-1)->Arg(1)->MinTime(0
 
 // 3. The prefilters on every overlapping-sphere pair (placements made once per body, as the
 // service does) against the FCL queries on the pairs they reject. The prefilter batch is run
-// 16 times per timing so that the clock's own cost stays out of it.
+// 16 times per timing so that the clock's own cost stays out of it. Four paths: both tests one
+// pair at a time (what the service runs); both in their batch forms over the same placements
+// in structure-of-arrays form (relativeDistanceTestBatch, orientationTestBatch); the FCL
+// queries; the orientation batch alone.
 void BM_Paired_PrefilterWorth(benchmark::State& state) {
   const OverlapBatch& batch = overlapBatch(0);
   const Shape& shape = *fineBody().shape;
@@ -888,11 +892,38 @@ void BM_Paired_PrefilterWorth(benchmark::State& state) {
   std::vector<std::array<Placed, 2>> placed;
   for (const MeshPair& p : batch.pairs) placed.push_back({place(p.a), place(p.b)});
   const double r = shape.boundingSphere.radius;
+  // The same placements in structure-of-arrays form, for the batch forms of both tests.
+  const int count = static_cast<int>(placed.size());
+  struct Columns {
+    std::vector<double> x, y, z, radius;
+    std::array<std::vector<double>, 8> cylinder;  // CylinderArrays' fields, in its order
+    CylinderArrays cylinders() const {
+      return {cylinder[0].data(), cylinder[1].data(), cylinder[2].data(), cylinder[3].data(),
+              cylinder[4].data(), cylinder[5].data(), cylinder[6].data(), cylinder[7].data()};
+    }
+  };
+  std::array<Columns, 2> columns;
+  for (int side = 0; side < 2; ++side) {
+    Columns& c = columns[side];
+    for (int i = 0; i < count; ++i) {
+      const Placed& p = placed[i][side];
+      c.x.push_back(p.center.x());
+      c.y.push_back(p.center.y());
+      c.z.push_back(p.center.z());
+      c.radius.push_back(r);
+      const CylinderInertial& k = p.cylinder;
+      const double fields[8] = {k.center.x(), k.center.y(), k.center.z(), k.axis.x(),
+                                k.axis.y(),   k.axis.z(),   k.halfLength, k.radius};
+      for (int f = 0; f < 8; ++f) c.cylinder[f].push_back(fields[f]);
+    }
+  }
+  const Columns &ca = columns[0], &cb = columns[1];
+  std::vector<unsigned char> close(placed.size()), oriented(placed.size());
   const auto saved = transformsOf(batch.saved);
   const fcl::CollisionGeometryd* model = fineBvh(BvhKind::kObbRss).get();
   constexpr int kPrefilterRepeats = 16;
-  std::array<double, 2> seconds{};
-  runPaired<2>(state,
+  std::array<double, 4> seconds{};
+  runPaired<4>(state,
                {[&] {
                   std::size_t passed = 0;
                   for (int rep = 0; rep < kPrefilterRepeats; ++rep) {
@@ -903,19 +934,45 @@ void BM_Paired_PrefilterWorth(benchmark::State& state) {
                   }
                   return passed;
                 },
-                [&] { return collideBatch(model, saved); }},
+                [&] {
+                  std::size_t passed = 0;
+                  for (int rep = 0; rep < kPrefilterRepeats; ++rep) {
+                    relativeDistanceTestBatch(count, ca.x.data(), ca.y.data(), ca.z.data(),
+                                              ca.radius.data(), cb.x.data(), cb.y.data(),
+                                              cb.z.data(), cb.radius.data(), close.data());
+                    orientationTestBatch(count, ca.cylinders(), cb.cylinders(), oriented.data());
+                    for (int i = 0; i < count; ++i) passed += close[i] & oriented[i];
+                    benchmark::ClobberMemory();
+                  }
+                  return passed;
+                },
+                [&] { return collideBatch(model, saved); },
+                [&] {
+                  std::size_t passed = 0;
+                  for (int rep = 0; rep < kPrefilterRepeats; ++rep) {
+                    orientationTestBatch(count, ca.cylinders(), cb.cylinders(), oriented.data());
+                    passed += oriented[rep];
+                    benchmark::ClobberMemory();
+                  }
+                  return passed;
+                }},
                seconds);
-  const double prefilterPerPair = seconds[0] / (static_cast<double>(state.iterations()) *
-                                                kPrefilterRepeats * static_cast<double>(placed.size()));
+  const double tested =
+      static_cast<double>(state.iterations()) * kPrefilterRepeats * static_cast<double>(count);
+  const double prefilterPerPair = seconds[0] / tested;
+  const double batchPerPair = seconds[1] / tested;
   const double queryPerPair =
-      seconds[1] / (static_cast<double>(state.iterations()) * static_cast<double>(saved.size()));
+      seconds[2] / (static_cast<double>(state.iterations()) * static_cast<double>(saved.size()));
   state.counters["prefilter_ns"] = 1e9 * prefilterPerPair;
+  state.counters["batch_ns"] = 1e9 * batchPerPair;
+  state.counters["orientation_batch_ns"] = 1e9 * seconds[3] / tested;
   state.counters["saved_query_ns"] = 1e9 * queryPerPair;
   state.counters["prefilter_over_query"] = prefilterPerPair / queryPerPair;
+  state.counters["batch_over_query"] = batchPerPair / queryPerPair;
   // Over the whole batch: every pair pays the prefilters, the rejected ones save a query.
-  state.counters["batch_cost_over_saving"] =
-      prefilterPerPair * static_cast<double>(placed.size()) /
-      (queryPerPair * static_cast<double>(saved.size()));
+  const double savedShare = static_cast<double>(saved.size()) / static_cast<double>(count);
+  state.counters["batch_cost_over_saving"] = prefilterPerPair / (queryPerPair * savedShare);
+  state.counters["batch_form_cost_over_saving"] = batchPerPair / (queryPerPair * savedShare);
 }
 BENCHMARK(BM_Paired_PrefilterWorth)->MinTime(0.5);
 

@@ -10,7 +10,10 @@
 
 #include "core/collision_service.h"
 #include "core/host_integrator.h"
+#include "core/placement.h"
 #include "geometry/chain_contact.h"
+#include "geometry/orientation_test.h"
+#include "geometry/relative_distance_test.h"
 #include "geometry/revolution_profile.h"
 #include "tests/core/test_bodies.h"
 
@@ -239,6 +242,42 @@ TEST(CollisionService, SwitchingOffPrefiltersGivesIdenticalContacts) {
       EXPECT_EQ(c.element.pairsPassed, reference.size());
       if (!(mask & 2)) EXPECT_EQ(c.relativeDistance.pairsIn, 0u);
       if (!(mask & 4)) EXPECT_EQ(c.orientation.pairsIn, 0u);
+    }
+  }
+}
+
+// Pass 2 tests the orientation [3]-[7] of a block of pairs at once (orientationTestBatch): its
+// counts are those of the one-pair test on every pair past the relative distance test [1]-[2]
+// that is not two centred spheres, in scenes with many blocks, on one thread and on three.
+TEST(CollisionService, OrientationCountsAreThoseOfTheOnePairTest) {
+  for (std::uint64_t seed : {21u, 22u}) {
+    const Scene scene = randomScene(seed, 300, 2.0);
+    const int n = static_cast<int>(scene.states.size());
+    std::uint64_t tested = 0, passed = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        const Shape &a = *scene.shapes[i], &b = *scene.shapes[j];
+        const BodyState &sa = scene.states[i], &sb = scene.states[j];
+        const BoundingSphere &ba = a.boundingSphere, &bb = b.boundingSphere;
+        const Vec3 ca = sa.positionInertial + rotationBodyToInertial(sa) * ba.centerBody;
+        const Vec3 cb = sb.positionInertial + rotationBodyToInertial(sb) * bb.centerBody;
+        if (!relativeDistanceTest(ca, ba.radius, cb, bb.radius)) continue;
+        if (a.isCentredSphere && b.isCentredSphere) continue;
+        ++tested;
+        passed += orientationTest(placeForPrefilters(a, sa).cylinder,
+                                  placeForPrefilters(b, sb).cylinder);
+      }
+    ASSERT_GT(tested, 200u) << "several blocks of pairs";
+    ASSERT_LT(passed, tested) << "the test must reject some";
+    for (int threads : {1, 3}) {
+      CollisionSettings settings;
+      settings.threads = threads;
+      settings.minBodiesForThreads = 1;
+      CollisionService service = serviceFor(scene, settings);
+      HierarchyCounters c;
+      service.findContacts(scene.states, &c);
+      EXPECT_EQ(c.orientation.pairsIn, tested) << "seed " << seed << " threads " << threads;
+      EXPECT_EQ(c.orientation.pairsPassed, passed) << "seed " << seed << " threads " << threads;
     }
   }
 }

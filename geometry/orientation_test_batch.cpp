@@ -1,0 +1,158 @@
+#include "geometry/orientation_test_batch.h"
+
+#include <cstring>
+#include <type_traits>
+
+#include "geometry/orientation_test.h"
+
+namespace scatter {
+namespace {
+
+#if defined(__x86_64__) && defined(__GNUC__)
+
+// Lanes of doubles: two in an SSE2 register (the baseline), four in an AVX2 one. (Four on the
+// baseline, as register pairs, ran out of registers: slower than one pair at a time.)
+using Lanes2 = double __attribute__((vector_size(16)));
+using Lanes4 = double __attribute__((vector_size(32)));
+template <class Lanes>
+using MaskOf = decltype(Lanes{} < Lanes{});  // each lane all ones (true) or all zeros
+using Bytes2 = signed char __attribute__((vector_size(2)));
+using Bytes4 = signed char __attribute__((vector_size(4)));
+template <class Lanes>
+constexpr int kLaneCount = sizeof(Lanes) / sizeof(double);
+
+#define SCATTER_LANES_INLINE __attribute__((always_inline)) inline
+// Lanes pass by value only between always-inline functions, never across a call, so the
+// baseline's and AVX2's different conventions for passing them never meet.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+template <class Lanes>
+SCATTER_LANES_INLINE Lanes load(const double* p) {
+  Lanes v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+// |x| as std::abs gives it: the sign bit cleared (also for -0 and NaN).
+template <class Lanes>
+SCATTER_LANES_INLINE Lanes magnitude(Lanes x) {
+  using Mask = MaskOf<Lanes>;
+  const Lanes negativeZero = Lanes{} * -1.0;
+  return reinterpret_cast<Lanes>(reinterpret_cast<Mask>(x) & ~reinterpret_cast<Mask>(negativeZero));
+}
+
+// orientation_detail::view, lane by lane, operation for operation (see there for the why).
+template <class Lanes>
+SCATTER_LANES_INLINE MaskOf<Lanes> view(Lanes s, Lanes sOther, Lanes cosAB, Lanes separation2,
+                                        Lanes sin2, Lanes halfLength, Lanes halfLengthOther,
+                                        Lanes radiusOther, Lanes reach2) {
+  using Mask = MaskOf<Lanes>;
+  const Lanes axialExcess = magnitude(s) - halfLength - halfLengthOther * magnitude(cosAB);
+  const Mask axial =
+      (axialExcess <= 0.0) | (axialExcess * axialExcess <= radiusOther * radiusOther * sin2);
+  const Lanes offset2 = separation2 - s * s;
+  const Lanes offsetAlong = magnitude(cosAB * s - sOther);
+  const Mask interior = offsetAlong < halfLengthOther * sin2;
+  const Mask nearestInside = offset2 * sin2 - offsetAlong * offsetAlong <= reach2 * sin2;
+  const Mask nearestEnd = offset2 - 2.0 * halfLengthOther * offsetAlong +
+                              halfLengthOther * halfLengthOther * sin2 <=
+                          reach2;
+  return axial & (nearestEnd | (interior & nearestInside));
+}
+
+// Pairs i, i+1, ... (one per lane). Eigen's 3-vector dot products and squared norms add
+// (x0 + x1) + x2 (one SSE2 packet, then the rest), and its cross product is written out: the
+// same here.
+template <class Lanes>
+SCATTER_LANES_INLINE void lanesOfPairs(const CylinderArrays& a, const CylinderArrays& b, int i,
+                                       unsigned char* pass) {
+  const Lanes ax = load<Lanes>(a.axisX + i), ay = load<Lanes>(a.axisY + i),
+              az = load<Lanes>(a.axisZ + i);
+  const Lanes bx = load<Lanes>(b.axisX + i), by = load<Lanes>(b.axisY + i),
+              bz = load<Lanes>(b.axisZ + i);
+  const Lanes rx = load<Lanes>(a.centerX + i) - load<Lanes>(b.centerX + i);  // R [1]
+  const Lanes ry = load<Lanes>(a.centerY + i) - load<Lanes>(b.centerY + i);
+  const Lanes rz = load<Lanes>(a.centerZ + i) - load<Lanes>(b.centerZ + i);
+  const Lanes sA = (rx * ax + ry * ay) + rz * az;
+  const Lanes sB = (rx * bx + ry * by) + rz * bz;
+  const Lanes cosAB = (ax * bx + ay * by) + az * bz;
+  const Lanes crossX = ay * bz - az * by, crossY = az * bx - ax * bz, crossZ = ax * by - ay * bx;
+  const Lanes sin2 = (crossX * crossX + crossY * crossY) + crossZ * crossZ;
+  const Lanes separation2 = (rx * rx + ry * ry) + rz * rz;
+  const Lanes radiusA = load<Lanes>(a.radius + i), radiusB = load<Lanes>(b.radius + i);
+  const Lanes halfA = load<Lanes>(a.halfLength + i), halfB = load<Lanes>(b.halfLength + i);
+  const Lanes reach = radiusA + radiusB;
+  const Lanes reach2 = reach * reach;
+  const MaskOf<Lanes> both =
+      view(sA, sB, cosAB, separation2, sin2, halfA, halfB, radiusB, reach2) &
+      view(sB, sA, cosAB, separation2, sin2, halfB, halfA, radiusA, reach2);
+  // Each lane's 0 or -1 narrowed to a byte and masked to 0 or 1, one store for all lanes.
+  using Bytes = std::conditional_t<kLaneCount<Lanes> == 4, Bytes4, Bytes2>;
+  const Bytes verdicts = __builtin_convertvector(both, Bytes) & 1;
+  std::memcpy(pass + i, &verdicts, sizeof verdicts);
+}
+
+// The whole batch; inlined into each entry below, so each is compiled for its instructions.
+// The arrays are copied in: `pass` may alias anything, and the copies keep its stores from
+// forcing a reload of every pointer.
+template <class Lanes>
+SCATTER_LANES_INLINE void batch(int count, CylinderArrays a, CylinderArrays b,
+                                unsigned char* pass) {
+  constexpr int kLanes = kLaneCount<Lanes>;
+  int i = 0;
+  for (; i + kLanes <= count; i += kLanes) lanesOfPairs<Lanes>(a, b, i, pass);
+  if (i == count) return;
+  // The last pairs through the same lanes, padded with copies of the last pair, so every
+  // verdict comes from one code path.
+  CylinderBlock<kLanes> tailA, tailB;
+  const auto cylinderAt = [](const CylinderArrays& c, int k) {
+    return CylinderInertial{Vec3(c.centerX[k], c.centerY[k], c.centerZ[k]),
+                            Vec3(c.axisX[k], c.axisY[k], c.axisZ[k]), c.halfLength[k],
+                            c.radius[k]};
+  };
+  for (int k = 0; k < kLanes; ++k) {
+    const int from = i + k < count ? i + k : count - 1;
+    tailA.set(k, cylinderAt(a, from));
+    tailB.set(k, cylinderAt(b, from));
+  }
+  unsigned char tailPass[kLanes];
+  lanesOfPairs<Lanes>(tailA.arrays(), tailB.arrays(), 0, tailPass);
+  std::memcpy(pass + i, tailPass, static_cast<std::size_t>(count - i));
+}
+
+void batchBaseline(int count, const CylinderArrays& a, const CylinderArrays& b,
+                   unsigned char* pass) {
+  batch<Lanes2>(count, a, b, pass);
+}
+
+__attribute__((target("avx2"))) void batchAvx2(int count, const CylinderArrays& a,
+                                               const CylinderArrays& b, unsigned char* pass) {
+  batch<Lanes4>(count, a, b, pass);
+}
+
+#endif
+
+}  // namespace
+
+void orientationTestBatch(int count, const CylinderArrays& a, const CylinderArrays& b,
+                          unsigned char* pass, BatchInstructions use) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  // AVX2 without FMA: the same operations as the baseline, twice as wide.
+  if (use == BatchInstructions::kBest && __builtin_cpu_supports("avx2"))
+    batchAvx2(count, a, b, pass);
+  else
+    batchBaseline(count, a, b, pass);
+#else
+  (void)use;
+  for (int i = 0; i < count; ++i)
+    pass[i] = orientationTest(
+                  {Vec3(a.centerX[i], a.centerY[i], a.centerZ[i]),
+                   Vec3(a.axisX[i], a.axisY[i], a.axisZ[i]), a.halfLength[i], a.radius[i]},
+                  {Vec3(b.centerX[i], b.centerY[i], b.centerZ[i]),
+                   Vec3(b.axisX[i], b.axisY[i], b.axisZ[i]), b.halfLength[i], b.radius[i]})
+                  ? 1
+                  : 0;
+#endif
+}
+
+}  // namespace scatter
