@@ -784,6 +784,12 @@ template <std::size_t N>
 void runPaired(benchmark::State& state, const std::array<std::function<std::size_t()>, N>& paths,
                std::array<double, N>& seconds) {
   seconds.fill(0.0);
+  // N given with fewer paths leaves the rest empty: say so rather than throw mid-run.
+  for (const auto& path : paths)
+    if (!path) {
+      state.SkipWithError("runPaired: fewer paths than N");
+      return;
+    }
   std::size_t k = 0, sink = 0;
   for (auto _ : state) {
     for (std::size_t i = 0; i < N; ++i) {
@@ -849,8 +855,8 @@ void BM_Paired_ServiceOverhead(benchmark::State& state) {
   for (const MeshPair& p : pairs)
     poses.push_back({FclPose{p.a.position, p.a.rotation}, FclPose{p.b.position, p.b.rotation}});
   const fcl::CollisionGeometryd* model = fineBvh(BvhKind::kObbRss).get();
-  std::array<double, 4> seconds{};
-  runPaired<4>(state,
+  std::array<double, 3> seconds{};
+  runPaired<3>(state,
                {[&] {
                   std::size_t n = 0;
                   for (const auto& s : states) n += service.findContacts(s).size();
