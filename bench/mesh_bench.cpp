@@ -925,6 +925,18 @@ void BM_Paired_PrefilterWorth(benchmark::State& state) {
   }
   const Columns &ca = columns[0], &cb = columns[1];
   std::vector<unsigned char> close(placed.size()), oriented(placed.size());
+  // Before timing: the batch forms give the one-pair verdicts on every pair.
+  relativeDistanceTestBatch(count, ca.x.data(), ca.y.data(), ca.z.data(), ca.radius.data(),
+                            cb.x.data(), cb.y.data(), cb.z.data(), cb.radius.data(), close.data());
+  orientationTestBatch(count, ca.cylinders(), cb.cylinders(), oriented.data());
+  for (int i = 0; i < count; ++i) {
+    const auto& pl = placed[i];
+    if ((close[i] != 0) != relativeDistanceTest(pl[0].center, r, pl[1].center, r) ||
+        (oriented[i] != 0) != orientationTest(pl[0].cylinder, pl[1].cylinder)) {
+      state.SkipWithError("the batch forms and the one-pair tests disagree");
+      return;
+    }
+  }
   const auto saved = transformsOf(batch.saved);
   const fcl::CollisionGeometryd* model = fineBvh(BvhKind::kObbRss).get();
   constexpr int kPrefilterRepeats = 16;
