@@ -42,7 +42,7 @@
 #include "core/mesh_body.h"
 #include "geometry/fcl_geometry.h"
 #include "geometry/orientation_test.h"
-#include "geometry/orientation_test_batch.h"
+#include "geometry/prefilter_batch.h"
 #include "geometry/relative_distance_test.h"
 #include "io/mesh_import.h"
 

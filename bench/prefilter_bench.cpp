@@ -9,6 +9,7 @@
 #include "bench/fcl_peers.h"
 #include "bench/poses.h"
 #include "geometry/orientation_test.h"
+#include "geometry/prefilter_batch.h"
 #include "geometry/relative_distance_test.h"
 
 namespace scatter::bench {

@@ -8,7 +8,7 @@ add_library(scatter_geometry
   mesh_bounds.cpp
   mesh_profile.cpp
   mesh_topology.cpp
-  orientation_test_batch.cpp
+  prefilter_batch.cpp
   revolution_profile.cpp
   sphere_chain.cpp
   triangle_mesh.cpp

@@ -1,9 +1,10 @@
-#include "geometry/orientation_test_batch.h"
+#include "geometry/prefilter_batch.h"
 
 #include <cstring>
 #include <type_traits>
 
 #include "geometry/orientation_test.h"
+#include "geometry/relative_distance_test.h"
 
 namespace scatter {
 namespace {
@@ -39,6 +40,14 @@ SCATTER_LANES_INLINE Lanes magnitude(Lanes x) {
   using Mask = MaskOf<Lanes>;
   const Lanes negativeZero = Lanes{} * -1.0;
   return reinterpret_cast<Lanes>(reinterpret_cast<Mask>(x) & ~reinterpret_cast<Mask>(negativeZero));
+}
+
+template <class Lanes>
+SCATTER_LANES_INLINE void storeVerdicts(MaskOf<Lanes> verdict, unsigned char* pass) {
+  // Each lane's 0 or -1 narrowed to a byte and masked to 0 or 1, one store for all lanes.
+  using Bytes = std::conditional_t<kLaneCount<Lanes> == 4, Bytes4, Bytes2>;
+  const Bytes bytes = __builtin_convertvector(verdict, Bytes) & 1;
+  std::memcpy(pass, &bytes, sizeof bytes);
 }
 
 // orientation_detail::view, lane by lane, operation for operation (see there for the why).
@@ -86,10 +95,52 @@ SCATTER_LANES_INLINE void lanesOfPairs(const CylinderArrays& a, const CylinderAr
   const MaskOf<Lanes> both =
       view(sA, sB, cosAB, separation2, sin2, halfA, halfB, radiusB, reach2) &
       view(sB, sA, cosAB, separation2, sin2, halfB, halfA, radiusA, reach2);
-  // Each lane's 0 or -1 narrowed to a byte and masked to 0 or 1, one store for all lanes.
-  using Bytes = std::conditional_t<kLaneCount<Lanes> == 4, Bytes4, Bytes2>;
-  const Bytes verdicts = __builtin_convertvector(both, Bytes) & 1;
-  std::memcpy(pass + i, &verdicts, sizeof verdicts);
+  storeVerdicts<Lanes>(both, pass + i);
+}
+
+// relativeDistanceTest for pairs i, i+1, ...: R.R <= (r_A + r_B)^2 [1]-[2], R.R summed as
+// Eigen sums it, (x^2 + y^2) + z^2.
+template <class Lanes>
+SCATTER_LANES_INLINE void lanesOfSpherePairs(const double* ax, const double* ay,
+                                             const double* az, const double* ar,
+                                             const double* bx, const double* by,
+                                             const double* bz, const double* br, int i,
+                                             unsigned char* pass) {
+  const Lanes dx = load<Lanes>(ax + i) - load<Lanes>(bx + i);
+  const Lanes dy = load<Lanes>(ay + i) - load<Lanes>(by + i);
+  const Lanes dz = load<Lanes>(az + i) - load<Lanes>(bz + i);
+  const Lanes reach = load<Lanes>(ar + i) + load<Lanes>(br + i);
+  storeVerdicts<Lanes>((dx * dx + dy * dy) + dz * dz <= reach * reach, pass + i);
+}
+
+template <class Lanes>
+SCATTER_LANES_INLINE void sphereBatch(int count, const double* ax, const double* ay,
+                                      const double* az, const double* ar, const double* bx,
+                                      const double* by, const double* bz, const double* br,
+                                      unsigned char* pass) {
+  constexpr int kLanes = kLaneCount<Lanes>;
+  int i = 0;
+  for (; i + kLanes <= count; i += kLanes)
+    lanesOfSpherePairs<Lanes>(ax, ay, az, ar, bx, by, bz, br, i, pass);
+  for (; i < count; ++i)  // the same operations, one pair (no shorter lane to pad into)
+    pass[i] = relativeDistanceTest(Vec3(ax[i], ay[i], az[i]), ar[i], Vec3(bx[i], by[i], bz[i]),
+                                   br[i])
+                  ? 1
+                  : 0;
+}
+
+void sphereBatchBaseline(int count, const double* ax, const double* ay, const double* az,
+                         const double* ar, const double* bx, const double* by, const double* bz,
+                         const double* br, unsigned char* pass) {
+  sphereBatch<Lanes2>(count, ax, ay, az, ar, bx, by, bz, br, pass);
+}
+
+__attribute__((target("avx2"))) void sphereBatchAvx2(int count, const double* ax,
+                                                     const double* ay, const double* az,
+                                                     const double* ar, const double* bx,
+                                                     const double* by, const double* bz,
+                                                     const double* br, unsigned char* pass) {
+  sphereBatch<Lanes4>(count, ax, ay, az, ar, bx, by, bz, br, pass);
 }
 
 // The whole batch; inlined into each entry below, so each is compiled for its instructions.
@@ -120,12 +171,12 @@ SCATTER_LANES_INLINE void batch(int count, CylinderArrays a, CylinderArrays b,
   std::memcpy(pass + i, tailPass, static_cast<std::size_t>(count - i));
 }
 
-void batchBaseline(int count, const CylinderArrays& a, const CylinderArrays& b,
+void orientationBatchBaseline(int count, const CylinderArrays& a, const CylinderArrays& b,
                    unsigned char* pass) {
   batch<Lanes2>(count, a, b, pass);
 }
 
-__attribute__((target("avx2"))) void batchAvx2(int count, const CylinderArrays& a,
+__attribute__((target("avx2"))) void orientationBatchAvx2(int count, const CylinderArrays& a,
                                                const CylinderArrays& b, unsigned char* pass) {
   batch<Lanes4>(count, a, b, pass);
 }
@@ -134,14 +185,33 @@ __attribute__((target("avx2"))) void batchAvx2(int count, const CylinderArrays& 
 
 }  // namespace
 
+void relativeDistanceTestBatch(int count, const double* ax, const double* ay, const double* az,
+                               const double* ar, const double* bx, const double* by,
+                               const double* bz, const double* br, unsigned char* pass,
+                               BatchInstructions use) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (use == BatchInstructions::kBest && __builtin_cpu_supports("avx2"))
+    sphereBatchAvx2(count, ax, ay, az, ar, bx, by, bz, br, pass);
+  else
+    sphereBatchBaseline(count, ax, ay, az, ar, bx, by, bz, br, pass);
+#else
+  (void)use;
+  for (int i = 0; i < count; ++i)
+    pass[i] = relativeDistanceTest(Vec3(ax[i], ay[i], az[i]), ar[i], Vec3(bx[i], by[i], bz[i]),
+                                   br[i])
+                  ? 1
+                  : 0;
+#endif
+}
+
 void orientationTestBatch(int count, const CylinderArrays& a, const CylinderArrays& b,
                           unsigned char* pass, BatchInstructions use) {
 #if defined(__x86_64__) && defined(__GNUC__)
   // AVX2 without FMA: the same operations as the baseline, twice as wide.
   if (use == BatchInstructions::kBest && __builtin_cpu_supports("avx2"))
-    batchAvx2(count, a, b, pass);
+    orientationBatchAvx2(count, a, b, pass);
   else
-    batchBaseline(count, a, b, pass);
+    orientationBatchBaseline(count, a, b, pass);
 #else
   (void)use;
   for (int i = 0; i < count; ++i)

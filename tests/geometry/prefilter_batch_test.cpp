@@ -1,4 +1,4 @@
-// The orientation test over a batch (geometry/orientation_test_batch.h) against the one-pair
+// The orientation test over a batch (geometry/prefilter_batch.h) against the one-pair
 // test of model.md [3]-[7]: the same verdict for every pair, on both instruction paths, for
 // random pairs, the degenerate orientations, pairs touching to the ulp and non-finite input.
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "geometry/orientation_test.h"
-#include "geometry/orientation_test_batch.h"
+#include "geometry/prefilter_batch.h"
 #include "tests/geometry/test_random.h"
 
 namespace scatter {

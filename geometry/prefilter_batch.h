@@ -1,0 +1,69 @@
+// The two prefilters of the decision hierarchy over batches of pairs: the relative distance
+// test of model.md [1]-[2] and the body orientation test of [3]-[7], four pairs at a time
+// where the CPU has AVX2, two (SSE2, the x86-64 baseline) where it has not (issue 3: the
+// prefilters must cost little next to the FCL query they save; one pair at a time the
+// orientation test's ~90 scalar operations are most of that cost).
+//
+// Contract: the same verdicts as relativeDistanceTest and orientationTest, pair by pair, for
+// any input, finite or not: each lane does the one-pair test's IEEE operations in the same
+// order (no FMA contraction in this build), so every intermediate is the same bits. Inputs in
+// structure-of-arrays form (the layout a broadphase or a host's own pair loop can hand over).
+// The collision service tests one pair at a time (docs/performance.md: its blocks of pairs
+// measured slower there).
+#pragma once
+
+#include <array>
+
+#include "geometry/bounding_volumes.h"
+
+namespace scatter {
+
+// Which instructions a batch may use: kBest takes AVX2 where the CPU has it (checked at run
+// time; the build has no -march), else the baseline; kBaseline always the baseline (tests
+// run both).
+enum class BatchInstructions { kBest, kBaseline };
+
+// pass[i] = relativeDistanceTest((a_i, ra_i), (b_i, rb_i)) as 1 or 0, for i < count.
+void relativeDistanceTestBatch(int count, const double* ax, const double* ay, const double* az,
+                               const double* ar, const double* bx, const double* by,
+                               const double* bz, const double* br, unsigned char* pass,
+                               BatchInstructions use = BatchInstructions::kBest);
+
+// Cylinders in structure-of-arrays form, `count` of them (the layout the batch reads).
+struct CylinderArrays {
+  const double* centerX;
+  const double* centerY;
+  const double* centerZ;
+  const double* axisX;
+  const double* axisY;
+  const double* axisZ;
+  const double* halfLength;
+  const double* radius;
+};
+
+// pass[i] = orientationTest(A_i, B_i) as 1 or 0, for i < count.
+void orientationTestBatch(int count, const CylinderArrays& a, const CylinderArrays& b,
+                          unsigned char* pass, BatchInstructions use = BatchInstructions::kBest);
+
+// A fixed number of cylinders laid out for orientationTestBatch, filled one at a time.
+template <int kCapacity>
+struct CylinderBlock {
+  std::array<double, kCapacity> centerX, centerY, centerZ, axisX, axisY, axisZ, halfLength, radius;
+
+  void set(int i, const CylinderInertial& c) {
+    centerX[i] = c.center.x();
+    centerY[i] = c.center.y();
+    centerZ[i] = c.center.z();
+    axisX[i] = c.axis.x();
+    axisY[i] = c.axis.y();
+    axisZ[i] = c.axis.z();
+    halfLength[i] = c.halfLength;
+    radius[i] = c.radius;
+  }
+  CylinderArrays arrays() const {
+    return {centerX.data(), centerY.data(), centerZ.data(),    axisX.data(),
+            axisY.data(),   axisZ.data(),   halfLength.data(), radius.data()};
+  }
+};
+
+}  // namespace scatter
