@@ -9,6 +9,23 @@
 namespace scatter {
 namespace {
 
+// The one-pair tests on entry k of the arrays: the batches' tails, and the whole batch where
+// there are no lanes.
+unsigned char spherePairVerdict(const double* ax, const double* ay, const double* az,
+                                const double* ar, const double* bx, const double* by,
+                                const double* bz, const double* br, int k) {
+  return relativeDistanceTest(Vec3(ax[k], ay[k], az[k]), ar[k], Vec3(bx[k], by[k], bz[k]), br[k])
+             ? 1
+             : 0;
+}
+CylinderInertial cylinderAt(const CylinderArrays& c, int k) {
+  return {Vec3(c.centerX[k], c.centerY[k], c.centerZ[k]), Vec3(c.axisX[k], c.axisY[k], c.axisZ[k]),
+          c.halfLength[k], c.radius[k]};
+}
+unsigned char cylinderPairVerdict(const CylinderArrays& a, const CylinderArrays& b, int k) {
+  return orientationTest(cylinderAt(a, k), cylinderAt(b, k)) ? 1 : 0;
+}
+
 #if defined(__x86_64__) && defined(__GNUC__)
 
 // Lanes of doubles: two in an SSE2 register (the baseline), four in an AVX2 one. (Four on the
@@ -122,11 +139,8 @@ SCATTER_LANES_INLINE void sphereBatch(int count, const double* ax, const double*
   int i = 0;
   for (; i + kLanes <= count; i += kLanes)
     lanesOfSpherePairs<Lanes>(ax, ay, az, ar, bx, by, bz, br, i, pass);
-  for (; i < count; ++i)  // the same operations, one pair (no shorter lane to pad into)
-    pass[i] = relativeDistanceTest(Vec3(ax[i], ay[i], az[i]), ar[i], Vec3(bx[i], by[i], bz[i]),
-                                   br[i])
-                  ? 1
-                  : 0;
+  for (; i < count; ++i)  // the last pairs one at a time: the same operations, so the same bits
+    pass[i] = spherePairVerdict(ax, ay, az, ar, bx, by, bz, br, i);
 }
 
 void sphereBatchBaseline(int count, const double* ax, const double* ay, const double* az,
@@ -152,32 +166,18 @@ SCATTER_LANES_INLINE void batch(int count, CylinderArrays a, CylinderArrays b,
   constexpr int kLanes = kLaneCount<Lanes>;
   int i = 0;
   for (; i + kLanes <= count; i += kLanes) lanesOfPairs<Lanes>(a, b, i, pass);
-  if (i == count) return;
-  // The last pairs through the same lanes, padded with copies of the last pair, so every
-  // verdict comes from one code path.
-  CylinderBlock<kLanes> tailA, tailB;
-  const auto cylinderAt = [](const CylinderArrays& c, int k) {
-    return CylinderInertial{Vec3(c.centerX[k], c.centerY[k], c.centerZ[k]),
-                            Vec3(c.axisX[k], c.axisY[k], c.axisZ[k]), c.halfLength[k],
-                            c.radius[k]};
-  };
-  for (int k = 0; k < kLanes; ++k) {
-    const int from = i + k < count ? i + k : count - 1;
-    tailA.set(k, cylinderAt(a, from));
-    tailB.set(k, cylinderAt(b, from));
-  }
-  unsigned char tailPass[kLanes];
-  lanesOfPairs<Lanes>(tailA.arrays(), tailB.arrays(), 0, tailPass);
-  std::memcpy(pass + i, tailPass, static_cast<std::size_t>(count - i));
+  for (; i < count; ++i)  // the last pairs one at a time: the same operations, so the same bits
+    pass[i] = cylinderPairVerdict(a, b, i);
 }
 
 void orientationBatchBaseline(int count, const CylinderArrays& a, const CylinderArrays& b,
-                   unsigned char* pass) {
+                              unsigned char* pass) {
   batch<Lanes2>(count, a, b, pass);
 }
 
 __attribute__((target("avx2"))) void orientationBatchAvx2(int count, const CylinderArrays& a,
-                                               const CylinderArrays& b, unsigned char* pass) {
+                                                          const CylinderArrays& b,
+                                                          unsigned char* pass) {
   batch<Lanes4>(count, a, b, pass);
 }
 
@@ -196,11 +196,7 @@ void relativeDistanceTestBatch(int count, const double* ax, const double* ay, co
     sphereBatchBaseline(count, ax, ay, az, ar, bx, by, bz, br, pass);
 #else
   (void)use;
-  for (int i = 0; i < count; ++i)
-    pass[i] = relativeDistanceTest(Vec3(ax[i], ay[i], az[i]), ar[i], Vec3(bx[i], by[i], bz[i]),
-                                   br[i])
-                  ? 1
-                  : 0;
+  for (int i = 0; i < count; ++i) pass[i] = spherePairVerdict(ax, ay, az, ar, bx, by, bz, br, i);
 #endif
 }
 
@@ -214,14 +210,7 @@ void orientationTestBatch(int count, const CylinderArrays& a, const CylinderArra
     orientationBatchBaseline(count, a, b, pass);
 #else
   (void)use;
-  for (int i = 0; i < count; ++i)
-    pass[i] = orientationTest(
-                  {Vec3(a.centerX[i], a.centerY[i], a.centerZ[i]),
-                   Vec3(a.axisX[i], a.axisY[i], a.axisZ[i]), a.halfLength[i], a.radius[i]},
-                  {Vec3(b.centerX[i], b.centerY[i], b.centerZ[i]),
-                   Vec3(b.axisX[i], b.axisY[i], b.axisZ[i]), b.halfLength[i], b.radius[i]})
-                  ? 1
-                  : 0;
+  for (int i = 0; i < count; ++i) pass[i] = cylinderPairVerdict(a, b, i);
 #endif
 }
 

@@ -12,8 +12,6 @@
 // measured slower there).
 #pragma once
 
-#include <array>
-
 #include "geometry/bounding_volumes.h"
 
 namespace scatter {
@@ -44,26 +42,5 @@ struct CylinderArrays {
 // pass[i] = orientationTest(A_i, B_i) as 1 or 0, for i < count.
 void orientationTestBatch(int count, const CylinderArrays& a, const CylinderArrays& b,
                           unsigned char* pass, BatchInstructions use = BatchInstructions::kBest);
-
-// A fixed number of cylinders laid out for orientationTestBatch, filled one at a time.
-template <int kCapacity>
-struct CylinderBlock {
-  std::array<double, kCapacity> centerX, centerY, centerZ, axisX, axisY, axisZ, halfLength, radius;
-
-  void set(int i, const CylinderInertial& c) {
-    centerX[i] = c.center.x();
-    centerY[i] = c.center.y();
-    centerZ[i] = c.center.z();
-    axisX[i] = c.axis.x();
-    axisY[i] = c.axis.y();
-    axisZ[i] = c.axis.z();
-    halfLength[i] = c.halfLength;
-    radius[i] = c.radius;
-  }
-  CylinderArrays arrays() const {
-    return {centerX.data(), centerY.data(), centerZ.data(),    axisX.data(),
-            axisY.data(),   axisZ.data(),   halfLength.data(), radius.data()};
-  }
-};
 
 }  // namespace scatter

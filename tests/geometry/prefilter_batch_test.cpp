@@ -158,8 +158,8 @@ TEST(OrientationTestBatch, SameVerdictsForNonFiniteInput) {
   expectSameVerdicts(pairs, static_cast<int>(pairs.a.size()));
 }
 
-// Every count from 0 to 9: the full steps of four and the padded last one to three pairs.
-TEST(OrientationTestBatch, EveryCountUpToNineIncludingThePaddedTail) {
+// Every count from 0 to 9: the full steps of four, and the last one to three pairs one at a time.
+TEST(OrientationTestBatch, EveryCountUpToNineIncludingTheTail) {
   testing::Random rng(9);
   Pairs pairs;
   for (int i = 0; i < 9; ++i) {
