@@ -880,10 +880,10 @@ BENCHMARK(BM_Paired_ServiceOverhead)->ArgName("mix")->Arg(-1)->Arg(1)->MinTime(0
 
 // 3. The prefilters on every overlapping-sphere pair (placements made once per body, as the
 // service does) against the FCL queries on the pairs they reject. The prefilter batch is run
-// 16 times per timing so that the clock's own cost stays out of it. Four paths: both tests one
+// 16 times per timing so that the clock's own cost stays out of it. Five paths: both tests one
 // pair at a time (what the service runs); both in their batch forms over the same placements
 // in structure-of-arrays form (relativeDistanceTestBatch, orientationTestBatch); the FCL
-// queries; the orientation batch alone.
+// queries; the orientation batch alone; both stages in one batch (prefilterBatch).
 void BM_Paired_PrefilterWorth(benchmark::State& state) {
   const OverlapBatch& batch = overlapBatch(0);
   const Shape& shape = *fineBody().shape;
@@ -924,15 +924,19 @@ void BM_Paired_PrefilterWorth(benchmark::State& state) {
     }
   }
   const Columns &ca = columns[0], &cb = columns[1];
-  std::vector<unsigned char> close(placed.size()), oriented(placed.size());
+  const SphereArrays spheresA{ca.x.data(), ca.y.data(), ca.z.data(), ca.radius.data()};
+  const SphereArrays spheresB{cb.x.data(), cb.y.data(), cb.z.data(), cb.radius.data()};
+  std::vector<unsigned char> close(placed.size()), oriented(placed.size()), both(placed.size());
   // Before timing: the batch forms give the one-pair verdicts on every pair.
   relativeDistanceTestBatch(count, ca.x.data(), ca.y.data(), ca.z.data(), ca.radius.data(),
                             cb.x.data(), cb.y.data(), cb.z.data(), cb.radius.data(), close.data());
   orientationTestBatch(count, ca.cylinders(), cb.cylinders(), oriented.data());
+  prefilterBatch(count, spheresA, spheresB, ca.cylinders(), cb.cylinders(), both.data());
   for (int i = 0; i < count; ++i) {
     const auto& pl = placed[i];
     if ((close[i] != 0) != relativeDistanceTest(pl[0].center, r, pl[1].center, r) ||
-        (oriented[i] != 0) != orientationTest(pl[0].cylinder, pl[1].cylinder)) {
+        (oriented[i] != 0) != orientationTest(pl[0].cylinder, pl[1].cylinder) ||
+        both[i] != (close[i] & oriented[i])) {
       state.SkipWithError("the batch forms and the one-pair tests disagree");
       return;
     }
@@ -940,8 +944,8 @@ void BM_Paired_PrefilterWorth(benchmark::State& state) {
   const auto saved = transformsOf(batch.saved);
   const fcl::CollisionGeometryd* model = fineBvh(BvhKind::kObbRss).get();
   constexpr int kPrefilterRepeats = 16;
-  std::array<double, 4> seconds{};
-  runPaired<4>(state,
+  std::array<double, 5> seconds{};
+  runPaired<5>(state,
                {[&] {
                   std::size_t passed = 0;
                   for (int rep = 0; rep < kPrefilterRepeats; ++rep) {
@@ -973,6 +977,16 @@ void BM_Paired_PrefilterWorth(benchmark::State& state) {
                     benchmark::ClobberMemory();
                   }
                   return passed;
+                },
+                [&] {
+                  std::size_t passed = 0;
+                  for (int rep = 0; rep < kPrefilterRepeats; ++rep) {
+                    prefilterBatch(count, spheresA, spheresB, ca.cylinders(), cb.cylinders(),
+                                   both.data());
+                    for (int i = 0; i < count; ++i) passed += both[i];
+                    benchmark::ClobberMemory();
+                  }
+                  return passed;
                 }},
                seconds);
   const double tested =
@@ -991,6 +1005,11 @@ void BM_Paired_PrefilterWorth(benchmark::State& state) {
   const double savedShare = static_cast<double>(saved.size()) / static_cast<double>(count);
   state.counters["batch_cost_over_saving"] = prefilterPerPair / (queryPerPair * savedShare);
   state.counters["batch_form_cost_over_saving"] = batchPerPair / (queryPerPair * savedShare);
+  // Both stages in one batch (prefilterBatch), its verdicts consumed as the two batches' are.
+  const double fusedPerPair = seconds[4] / tested;
+  state.counters["fused_ns"] = 1e9 * fusedPerPair;
+  state.counters["fused_over_query"] = fusedPerPair / queryPerPair;
+  state.counters["fused_cost_over_saving"] = fusedPerPair / (queryPerPair * savedShare);
 }
 BENCHMARK(BM_Paired_PrefilterWorth)->MinTime(0.5);
 

@@ -38,13 +38,16 @@ inline bool view(double s, double sOther, double cosAB, double separation2, doub
   // |p|^2 sin2 - (p.n')^2 (Lagrange's identity, |p x n'|^2), otherwise it is taken at the end
   // t = -sign(p.n') L_other/2. At sin2 = 0 (parallel axes) t* is not inside and the end value
   // is |p|^2 exactly, the paper's parallel case, with no threshold.
+  // The end value |p|^2 - 2 (L_other/2)|p.n'| + (L_other/2)^2 sin2 is formed as
+  // |p|^2 + (L_other/2)((L_other/2) sin2 - 2|p.n'|), reusing (L_other/2) sin2: one multiply
+  // where the expanded form took four (the batch form is multiply-bound).
   const double offset2 = separation2 - s * s;
   const double offsetAlong = std::abs(cosAB * s - sOther);  // |p.n'|
-  const bool interior = offsetAlong < halfLengthOther * sin2;
+  const double halfSin2 = halfLengthOther * sin2;
+  const bool interior = offsetAlong < halfSin2;
   const bool nearestInside = offset2 * sin2 - offsetAlong * offsetAlong <= reach2 * sin2;
-  const bool nearestEnd = offset2 - 2.0 * halfLengthOther * offsetAlong +
-                              halfLengthOther * halfLengthOther * sin2 <=
-                          reach2;
+  const bool nearestEnd =
+      offset2 + halfLengthOther * (halfSin2 - (offsetAlong + offsetAlong)) <= reach2;
   // The end is a point of the segment, so passing there is always right; the inner minimum
   // only counts when it lies on the segment.
   const bool radial = nearestEnd | (interior & nearestInside);

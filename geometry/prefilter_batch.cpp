@@ -1,7 +1,11 @@
 #include "geometry/prefilter_batch.h"
 
+#include <cstdint>
 #include <cstring>
-#include <type_traits>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>  // declares the AVX builtins for the target("avx2") code below
+#endif
 
 #include "geometry/orientation_test.h"
 #include "geometry/relative_distance_test.h"
@@ -9,21 +13,40 @@
 namespace scatter {
 namespace {
 
-// The one-pair tests on entry k of the arrays: the batches' tails, and the whole batch where
-// there are no lanes.
-unsigned char spherePairVerdict(const double* ax, const double* ay, const double* az,
-                                const double* ar, const double* bx, const double* by,
-                                const double* bz, const double* br, int k) {
-  return relativeDistanceTest(Vec3(ax[k], ay[k], az[k]), ar[k], Vec3(bx[k], by[k], bz[k]), br[k])
-             ? 1
-             : 0;
-}
+// Both prefilters' inputs, whichever stages a batch runs (a stage's unused arrays are never read).
+struct PairArrays {
+  SphereArrays sphereA, sphereB;
+  CylinderArrays cylinderA, cylinderB;
+};
+
+// Which prefilters a batch runs: [1]-[2], [3]-[7], or both, in the hierarchy's order.
+enum class Stages { kRelativeDistance, kOrientation, kBoth };
+
 CylinderInertial cylinderAt(const CylinderArrays& c, int k) {
   return {Vec3(c.centerX[k], c.centerY[k], c.centerZ[k]), Vec3(c.axisX[k], c.axisY[k], c.axisZ[k]),
           c.halfLength[k], c.radius[k]};
 }
-unsigned char cylinderPairVerdict(const CylinderArrays& a, const CylinderArrays& b, int k) {
-  return orientationTest(cylinderAt(a, k), cylinderAt(b, k)) ? 1 : 0;
+
+// The one-pair tests on entry k: the batches' tails, and the whole batch where there are no
+// lanes.
+template <Stages kStages>
+unsigned char pairVerdict(const PairArrays& p, int k) {
+  const auto close = [&] {
+    const SphereArrays &a = p.sphereA, &b = p.sphereB;
+    return relativeDistanceTest(Vec3(a.centerX[k], a.centerY[k], a.centerZ[k]), a.radius[k],
+                                Vec3(b.centerX[k], b.centerY[k], b.centerZ[k]), b.radius[k]);
+  };
+  const auto oriented = [&] {
+    return orientationTest(cylinderAt(p.cylinderA, k), cylinderAt(p.cylinderB, k));
+  };
+  bool verdict;
+  if constexpr (kStages == Stages::kRelativeDistance)
+    verdict = close();
+  else if constexpr (kStages == Stages::kOrientation)
+    verdict = oriented();
+  else
+    verdict = close() && oriented();
+  return verdict ? 1 : 0;
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -34,8 +57,6 @@ using Lanes2 = double __attribute__((vector_size(16)));
 using Lanes4 = double __attribute__((vector_size(32)));
 template <class Lanes>
 using MaskOf = decltype(Lanes{} < Lanes{});  // each lane all ones (true) or all zeros
-using Bytes2 = signed char __attribute__((vector_size(2)));
-using Bytes4 = signed char __attribute__((vector_size(4)));
 template <class Lanes>
 constexpr int kLaneCount = sizeof(Lanes) / sizeof(double);
 
@@ -59,11 +80,21 @@ SCATTER_LANES_INLINE Lanes magnitude(Lanes x) {
   return reinterpret_cast<Lanes>(reinterpret_cast<Mask>(x) & ~reinterpret_cast<Mask>(negativeZero));
 }
 
-template <class Lanes>
-SCATTER_LANES_INLINE void storeVerdicts(MaskOf<Lanes> verdict, unsigned char* pass) {
-  // Each lane's 0 or -1 narrowed to a byte and masked to 0 or 1, one store for all lanes.
-  using Bytes = std::conditional_t<kLaneCount<Lanes> == 4, Bytes4, Bytes2>;
-  const Bytes bytes = __builtin_convertvector(verdict, Bytes) & 1;
+// Each lane's verdict as a byte 0 or 1, one store for all lanes: the lanes' sign bits
+// (movemask), then bit k moved to byte k by one multiply (x86 is little-endian). (Narrowing
+// the lanes to bytes one by one took ~17 instructions of a ~150-instruction step.)
+SCATTER_LANES_INLINE void storeVerdicts(MaskOf<Lanes2> verdict, unsigned char* pass) {
+  const unsigned bits =
+      static_cast<unsigned>(__builtin_ia32_movmskpd(reinterpret_cast<Lanes2>(verdict)));
+  const std::uint16_t bytes = static_cast<std::uint16_t>((bits * 0x81u) & 0x0101u);
+  std::memcpy(pass, &bytes, sizeof bytes);
+}
+// (GCC's builtins, not the intrinsics: an intrinsic's target would not inline into the lane
+// templates, which get AVX2 only where batchAvx2 inlines them.)
+SCATTER_LANES_INLINE void storeVerdicts(MaskOf<Lanes4> verdict, unsigned char* pass) {
+  const unsigned bits =
+      static_cast<unsigned>(__builtin_ia32_movmskpd256(reinterpret_cast<Lanes4>(verdict)));
+  const std::uint32_t bytes = (bits * 0x00204081u) & 0x01010101u;
   std::memcpy(pass, &bytes, sizeof bytes);
 }
 
@@ -78,20 +109,20 @@ SCATTER_LANES_INLINE MaskOf<Lanes> view(Lanes s, Lanes sOther, Lanes cosAB, Lane
       (axialExcess <= 0.0) | (axialExcess * axialExcess <= radiusOther * radiusOther * sin2);
   const Lanes offset2 = separation2 - s * s;
   const Lanes offsetAlong = magnitude(cosAB * s - sOther);
-  const Mask interior = offsetAlong < halfLengthOther * sin2;
+  const Lanes halfSin2 = halfLengthOther * sin2;
+  const Mask interior = offsetAlong < halfSin2;
   const Mask nearestInside = offset2 * sin2 - offsetAlong * offsetAlong <= reach2 * sin2;
-  const Mask nearestEnd = offset2 - 2.0 * halfLengthOther * offsetAlong +
-                              halfLengthOther * halfLengthOther * sin2 <=
-                          reach2;
+  const Mask nearestEnd =
+      offset2 + halfLengthOther * (halfSin2 - (offsetAlong + offsetAlong)) <= reach2;
   return axial & (nearestEnd | (interior & nearestInside));
 }
 
-// Pairs i, i+1, ... (one per lane). Eigen's 3-vector dot products and squared norms add
+// orientationTest for pairs i, i+1, ... (one per lane). Eigen's 3-vector dot products and squared norms add
 // (x0 + x1) + x2 (one SSE2 packet, then the rest), and its cross product is written out: the
 // same here.
 template <class Lanes>
-SCATTER_LANES_INLINE void lanesOfPairs(const CylinderArrays& a, const CylinderArrays& b, int i,
-                                       unsigned char* pass) {
+SCATTER_LANES_INLINE MaskOf<Lanes> orientationLanes(const CylinderArrays& a,
+                                                    const CylinderArrays& b, int i) {
   const Lanes ax = load<Lanes>(a.axisX + i), ay = load<Lanes>(a.axisY + i),
               az = load<Lanes>(a.axisZ + i);
   const Lanes bx = load<Lanes>(b.axisX + i), by = load<Lanes>(b.axisY + i),
@@ -109,79 +140,71 @@ SCATTER_LANES_INLINE void lanesOfPairs(const CylinderArrays& a, const CylinderAr
   const Lanes halfA = load<Lanes>(a.halfLength + i), halfB = load<Lanes>(b.halfLength + i);
   const Lanes reach = radiusA + radiusB;
   const Lanes reach2 = reach * reach;
-  const MaskOf<Lanes> both =
-      view(sA, sB, cosAB, separation2, sin2, halfA, halfB, radiusB, reach2) &
-      view(sB, sA, cosAB, separation2, sin2, halfB, halfA, radiusA, reach2);
-  storeVerdicts<Lanes>(both, pass + i);
+  return view(sA, sB, cosAB, separation2, sin2, halfA, halfB, radiusB, reach2) &
+         view(sB, sA, cosAB, separation2, sin2, halfB, halfA, radiusA, reach2);
 }
 
 // relativeDistanceTest for pairs i, i+1, ...: R.R <= (r_A + r_B)^2 [1]-[2], R.R summed as
 // Eigen sums it, (x^2 + y^2) + z^2.
 template <class Lanes>
-SCATTER_LANES_INLINE void lanesOfSpherePairs(const double* ax, const double* ay,
-                                             const double* az, const double* ar,
-                                             const double* bx, const double* by,
-                                             const double* bz, const double* br, int i,
-                                             unsigned char* pass) {
-  const Lanes dx = load<Lanes>(ax + i) - load<Lanes>(bx + i);
-  const Lanes dy = load<Lanes>(ay + i) - load<Lanes>(by + i);
-  const Lanes dz = load<Lanes>(az + i) - load<Lanes>(bz + i);
-  const Lanes reach = load<Lanes>(ar + i) + load<Lanes>(br + i);
-  storeVerdicts<Lanes>((dx * dx + dy * dy) + dz * dz <= reach * reach, pass + i);
-}
-
-template <class Lanes>
-SCATTER_LANES_INLINE void sphereBatch(int count, const double* ax, const double* ay,
-                                      const double* az, const double* ar, const double* bx,
-                                      const double* by, const double* bz, const double* br,
-                                      unsigned char* pass) {
-  constexpr int kLanes = kLaneCount<Lanes>;
-  int i = 0;
-  for (; i + kLanes <= count; i += kLanes)
-    lanesOfSpherePairs<Lanes>(ax, ay, az, ar, bx, by, bz, br, i, pass);
-  for (; i < count; ++i)  // the last pairs one at a time: the same operations, so the same bits
-    pass[i] = spherePairVerdict(ax, ay, az, ar, bx, by, bz, br, i);
-}
-
-void sphereBatchBaseline(int count, const double* ax, const double* ay, const double* az,
-                         const double* ar, const double* bx, const double* by, const double* bz,
-                         const double* br, unsigned char* pass) {
-  sphereBatch<Lanes2>(count, ax, ay, az, ar, bx, by, bz, br, pass);
-}
-
-__attribute__((target("avx2"))) void sphereBatchAvx2(int count, const double* ax,
-                                                     const double* ay, const double* az,
-                                                     const double* ar, const double* bx,
-                                                     const double* by, const double* bz,
-                                                     const double* br, unsigned char* pass) {
-  sphereBatch<Lanes4>(count, ax, ay, az, ar, bx, by, bz, br, pass);
+SCATTER_LANES_INLINE MaskOf<Lanes> sphereLanes(const SphereArrays& a, const SphereArrays& b,
+                                               int i) {
+  const Lanes dx = load<Lanes>(a.centerX + i) - load<Lanes>(b.centerX + i);
+  const Lanes dy = load<Lanes>(a.centerY + i) - load<Lanes>(b.centerY + i);
+  const Lanes dz = load<Lanes>(a.centerZ + i) - load<Lanes>(b.centerZ + i);
+  const Lanes reach = load<Lanes>(a.radius + i) + load<Lanes>(b.radius + i);
+  return (dx * dx + dy * dy) + dz * dz <= reach * reach;
 }
 
 // The whole batch; inlined into each entry below, so each is compiled for its instructions.
 // The arrays are copied in: `pass` may alias anything, and the copies keep its stores from
-// forcing a reload of every pointer.
-template <class Lanes>
-SCATTER_LANES_INLINE void batch(int count, CylinderArrays a, CylinderArrays b,
-                                unsigned char* pass) {
+// forcing a reload of every pointer. Both stages in one pass over the lanes write one verdict
+// per pair, where a batch of each and then their AND took ~5% longer (docs/performance.md).
+template <class Lanes, Stages kStages>
+SCATTER_LANES_INLINE void batch(int count, PairArrays p, unsigned char* pass) {
   constexpr int kLanes = kLaneCount<Lanes>;
   int i = 0;
-  for (; i + kLanes <= count; i += kLanes) lanesOfPairs<Lanes>(a, b, i, pass);
+  for (; i + kLanes <= count; i += kLanes) {
+    MaskOf<Lanes> verdict;
+    if constexpr (kStages == Stages::kRelativeDistance)
+      verdict = sphereLanes<Lanes>(p.sphereA, p.sphereB, i);
+    else if constexpr (kStages == Stages::kOrientation)
+      verdict = orientationLanes<Lanes>(p.cylinderA, p.cylinderB, i);
+    else
+      verdict = sphereLanes<Lanes>(p.sphereA, p.sphereB, i) &
+                orientationLanes<Lanes>(p.cylinderA, p.cylinderB, i);
+    storeVerdicts(verdict, pass + i);
+  }
   for (; i < count; ++i)  // the last pairs one at a time: the same operations, so the same bits
-    pass[i] = cylinderPairVerdict(a, b, i);
+    pass[i] = pairVerdict<kStages>(p, i);
 }
 
-void orientationBatchBaseline(int count, const CylinderArrays& a, const CylinderArrays& b,
-                              unsigned char* pass) {
-  batch<Lanes2>(count, a, b, pass);
+template <Stages kStages>
+void batchBaseline(int count, const PairArrays& p, unsigned char* pass) {
+  batch<Lanes2, kStages>(count, p, pass);
 }
 
-__attribute__((target("avx2"))) void orientationBatchAvx2(int count, const CylinderArrays& a,
-                                                          const CylinderArrays& b,
-                                                          unsigned char* pass) {
-  batch<Lanes4>(count, a, b, pass);
+// AVX2 without FMA: the same operations as the baseline, twice as wide.
+template <Stages kStages>
+__attribute__((target("avx2"))) void batchAvx2(int count, const PairArrays& p,
+                                               unsigned char* pass) {
+  batch<Lanes4, kStages>(count, p, pass);
 }
 
 #endif
+
+template <Stages kStages>
+void runBatch(int count, const PairArrays& p, unsigned char* pass, BatchInstructions use) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (use == BatchInstructions::kBest && __builtin_cpu_supports("avx2"))
+    batchAvx2<kStages>(count, p, pass);
+  else
+    batchBaseline<kStages>(count, p, pass);
+#else
+  (void)use;
+  for (int i = 0; i < count; ++i) pass[i] = pairVerdict<kStages>(p, i);
+#endif
+}
 
 }  // namespace
 
@@ -189,29 +212,19 @@ void relativeDistanceTestBatch(int count, const double* ax, const double* ay, co
                                const double* ar, const double* bx, const double* by,
                                const double* bz, const double* br, unsigned char* pass,
                                BatchInstructions use) {
-#if defined(__x86_64__) && defined(__GNUC__)
-  if (use == BatchInstructions::kBest && __builtin_cpu_supports("avx2"))
-    sphereBatchAvx2(count, ax, ay, az, ar, bx, by, bz, br, pass);
-  else
-    sphereBatchBaseline(count, ax, ay, az, ar, bx, by, bz, br, pass);
-#else
-  (void)use;
-  for (int i = 0; i < count; ++i) pass[i] = spherePairVerdict(ax, ay, az, ar, bx, by, bz, br, i);
-#endif
+  runBatch<Stages::kRelativeDistance>(count, {{ax, ay, az, ar}, {bx, by, bz, br}, {}, {}}, pass,
+                                      use);
 }
 
 void orientationTestBatch(int count, const CylinderArrays& a, const CylinderArrays& b,
                           unsigned char* pass, BatchInstructions use) {
-#if defined(__x86_64__) && defined(__GNUC__)
-  // AVX2 without FMA: the same operations as the baseline, twice as wide.
-  if (use == BatchInstructions::kBest && __builtin_cpu_supports("avx2"))
-    orientationBatchAvx2(count, a, b, pass);
-  else
-    orientationBatchBaseline(count, a, b, pass);
-#else
-  (void)use;
-  for (int i = 0; i < count; ++i) pass[i] = cylinderPairVerdict(a, b, i);
-#endif
+  runBatch<Stages::kOrientation>(count, {{}, {}, a, b}, pass, use);
+}
+
+void prefilterBatch(int count, const SphereArrays& sphereA, const SphereArrays& sphereB,
+                    const CylinderArrays& cylinderA, const CylinderArrays& cylinderB,
+                    unsigned char* pass, BatchInstructions use) {
+  runBatch<Stages::kBoth>(count, {sphereA, sphereB, cylinderA, cylinderB}, pass, use);
 }
 
 }  // namespace scatter

@@ -27,6 +27,14 @@ void relativeDistanceTestBatch(int count, const double* ax, const double* ay, co
                                const double* bz, const double* br, unsigned char* pass,
                                BatchInstructions use = BatchInstructions::kBest);
 
+// Bounding spheres in structure-of-arrays form, inertial centres and radii.
+struct SphereArrays {
+  const double* centerX;
+  const double* centerY;
+  const double* centerZ;
+  const double* radius;
+};
+
 // Cylinders in structure-of-arrays form, `count` of them (the layout the batch reads).
 struct CylinderArrays {
   const double* centerX;
@@ -42,5 +50,12 @@ struct CylinderArrays {
 // pass[i] = orientationTest(A_i, B_i) as 1 or 0, for i < count.
 void orientationTestBatch(int count, const CylinderArrays& a, const CylinderArrays& b,
                           unsigned char* pass, BatchInstructions use = BatchInstructions::kBest);
+
+// Both prefilters of the hierarchy, as a pair list meets them: pass[i] =
+// relativeDistanceTest(sphere A_i, sphere B_i) && orientationTest(A_i, B_i) as 1 or 0, for
+// i < count. One pass over the pairs, one verdict each.
+void prefilterBatch(int count, const SphereArrays& sphereA, const SphereArrays& sphereB,
+                    const CylinderArrays& cylinderA, const CylinderArrays& cylinderB,
+                    unsigned char* pass, BatchInstructions use = BatchInstructions::kBest);
 
 }  // namespace scatter

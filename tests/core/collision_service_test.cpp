@@ -246,9 +246,9 @@ TEST(CollisionService, SwitchingOffPrefiltersGivesIdenticalContacts) {
   }
 }
 
-// Pass 2 tests the orientation [3]-[7] of a block of pairs at once (orientationTestBatch): its
-// counts are those of the one-pair test on every pair past the relative distance test [1]-[2]
-// that is not two centred spheres, in scenes with many blocks, on one thread and on three.
+// Pass 2's orientation counts [3]-[7] are those of the one-pair test on every pair past the
+// relative distance test [1]-[2] that is not two centred spheres, in scenes of many chunks, on
+// one thread and on three.
 TEST(CollisionService, OrientationCountsAreThoseOfTheOnePairTest) {
   for (std::uint64_t seed : {21u, 22u}) {
     const Scene scene = randomScene(seed, 300, 2.0);
