@@ -103,3 +103,24 @@ add_executable(scatter_accuracy
 target_include_directories(scatter_accuracy PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(scatter_accuracy PRIVATE scatter::scatter fcl benchmark::benchmark)
 target_compile_options(scatter_accuracy PRIVATE ${SCATTER_WARNINGS})
+
+# Smoke runs of the bench binaries in CTest: not timings (a few benchmarks each, at the
+# shortest time the bench allows), but the benches' own checks. Each paired bench compares its
+# paths' answers before timing them (the batch forms against the one-pair tests, the service
+# against fcl::collide, the two BVH fitters' trees) and reports SkipWithError when they differ;
+# that, a crash, or a filter that matches nothing fails the test. About 8 s in all.
+if(SCATTER_BUILD_TESTS)
+  function(scatter_bench_smoke name target filter)
+    add_test(NAME bench_smoke_${name}
+             COMMAND ${target} --benchmark_min_time=0.01 --benchmark_filter=${filter})
+    set_tests_properties(bench_smoke_${name} PROPERTIES
+      FAIL_REGULAR_EXPRESSION "ERROR OCCURRED;Failed to match any benchmarks" LABELS bench_smoke)
+  endfunction()
+  scatter_bench_smoke(hierarchy scatter_bench ".")
+  scatter_bench_smoke(mesh scatter_mesh_bench
+    "BM_Paired_PrefilterWorth|BM_Paired_ServiceOverhead/mix:1|BM_Paired_BvhFitCollide/mix:1|BM_Mesh_Prefilters/mesh:0/placement:0")
+  scatter_bench_smoke(broadphase scatter_broadphase_bench "bodies:1000$")
+  scatter_bench_smoke(time_step scatter_time_step_bench ".")
+  scatter_bench_smoke(canal scatter_canal_bench ".")
+  scatter_bench_smoke(scale scatter_scale_bench "bodies:1000/")
+endif()
