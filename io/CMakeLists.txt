@@ -1,5 +1,6 @@
 add_library(scatter_io
   json_output.cpp
+  mesh_header_check.cpp
   mesh_import.cpp
   number_format.cpp
   output_writers.cpp

@@ -9,6 +9,7 @@
 #include <system_error>
 #include <vector>
 
+#include "io/mesh_header_check.h"
 #include "io/scene.h"
 
 namespace scatter::io {
@@ -79,6 +80,8 @@ ImportedMesh importMesh(const std::filesystem::path& file, double scale, const s
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) throw fail("mesh file not found");
   if (std::filesystem::is_directory(file, ec)) throw fail("is a directory, not a mesh file");
+
+  if (const auto problem = declaredCountsProblem(file)) throw fail(*problem);
 
   Assimp::Importer importer;
   // ValidateDataStructure runs before the other steps and turns a loader's inconsistent output

@@ -78,11 +78,12 @@ class Cli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  // Runs scatter with `args` (already quoted), stdin from /dev/null, capturing both streams.
-  Outcome scatter(const std::string& args) {
+  // Runs scatter with `args` (already quoted), stdin from /dev/null, capturing both streams;
+  // `shellPrefix` runs first in the same shell (a ulimit, say).
+  Outcome scatter(const std::string& args, const std::string& shellPrefix = "") {
     const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string command =
-        quote(kBinary) + " " + args + " </dev/null >" + quote(out) + " 2>" + quote(err);
+    const std::string command = shellPrefix + quote(kBinary) + " " + args + " </dev/null >" +
+                                quote(out) + " 2>" + quote(err);
     const int raw = std::system(command.c_str());
     Outcome r;
     r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
@@ -224,6 +225,35 @@ TEST_F(Cli, ImportOfAMissingMeshExitsTwo) {
   EXPECT_EQ(r.status, 2);
   expectOneLine(r);
   EXPECT_NE(r.err.find("x.stl"), std::string::npos) << r.err;
+}
+
+// A mesh whose header declares more elements than its file holds (assimp's own
+// invalid/OutOfMemory.off; a PLY declaring 10^9 vertices) is bad input: exit 2 with one line,
+// from `import` and from a scene that uses it, and no outputs. Run under a 4 GiB address-space
+// limit, so that a regression fails here instead of filling the machine's memory (assimp 5.2
+// fills 16 GB for the OFF file).
+TEST_F(Cli, MeshHeadersDeclaringMoreThanTheFileHoldsExitTwo) {
+  const std::string cap = "ulimit -v 4194304 && ";
+  const fs::path off = "/usr/share/assimp/models/invalid/OutOfMemory.off";
+  if (fs::exists(off)) {
+    const Outcome r = scatter("import " + quote(off) + " --density 1000", cap);
+    EXPECT_EQ(r.status, 2) << r.err;
+    expectOneLine(r);
+    EXPECT_NE(r.err.find("header declares"), std::string::npos) << r.err;
+  }
+  write("bomb.ply",
+        "ply\nformat ascii 1.0\nelement vertex 1000000000\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+        "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  const fs::path scene = write("bomb.json", R"({"duration": 0.001, "time_step": 0.001, "bodies": [
+    {"name": "a", "geometry": {"type": "mesh", "file": "bomb.ply"}, "density": 1000}]})");
+  const fs::path out = dir_ / "out";
+  const Outcome r = scatter("simulate " + quote(scene) + " --out " + quote(out), cap);
+  EXPECT_EQ(r.status, 2) << r.err;
+  expectOneLine(r);
+  EXPECT_NE(r.err.find("bomb.ply"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("header declares"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
 }
 
 // docs/interface.md, `scatter import`: every contract key, and mass = density * volume with

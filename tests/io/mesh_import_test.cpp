@@ -247,6 +247,38 @@ TEST_F(MeshImport, OffHeaderClaimingMoreVerticesIsAnErrorNotAnAbort) {
   EXPECT_THROW(importMesh(write("short.off", off), 1.0), InputError);
 }
 
+// Headers that declare more elements than their file holds are refused before assimp reads
+// them (io/mesh_header_check.h): assimp's invalid/OutOfMemory.off, and a PLY in ascii and in
+// binary declaring 10^9 vertices. Without the check, assimp 5.2 fills 16 GB and 6 GB for them.
+// The address space stays capped, so that if the check ever goes, the test fails with
+// assimp's bad_alloc instead of taking the machine's memory.
+TEST_F(MeshImport, HeadersDeclaringMoreThanTheFileHoldsAreRefusedBeforeAssimp) {
+  std::vector<fs::path> bombs;
+  const fs::path off = kModels / "invalid/OutOfMemory.off";
+  if (fs::exists(off)) bombs.push_back(off);
+  const std::string elements =
+      "element vertex 1000000000\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  bombs.push_back(write("bomb-ascii.ply", "ply\nformat ascii 1.0\n" + elements +
+                                              "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
+  bombs.push_back(
+      write("bomb-binary.ply",
+            "ply\nformat binary_little_endian 1.0\n" + elements + std::string(60, '\0')));
+  for (const fs::path& bomb : bombs) {
+    const AddressSpaceCap cap(std::size_t{2} << 30);
+    ASSERT_TRUE(cap.active());
+    try {
+      importMesh(bomb, 1.0, "geometry.file");
+      ADD_FAILURE() << bomb << ": imported";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), bomb.string());
+      EXPECT_EQ(e.key(), "geometry.file");
+      EXPECT_NE(e.problem().find("header declares"), std::string::npos) << e.problem();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "one line";
+    }
+  }
+}
+
 TEST_F(MeshImport, TwoObjectsInOneObjKeepTheirOffsets) {
   // OBJ indices run on across objects (1-based, file-wide); assimp gives each object its own
   // mesh with local indices, and the importer must add each mesh's own vertex offset.
