@@ -156,7 +156,12 @@ SimulationResult runSimulation(CollisionService& service, std::vector<BodyState>
   };
   check(0.0);
 
-  const double interval = settings.outputInterval;
+  // An interval no longer than the step means every step, as 0 does: a step is the finest
+  // output there is. (Counting such an interval up to each step's time took one addition per
+  // interval passed: 10^6 a step for 1e-12 s against 1e-6 s steps, and for far shorter ones
+  // the sum no longer moved, and the loop never ended.)
+  const double interval =
+      settings.outputInterval <= settings.timeStep ? 0.0 : settings.outputInterval;
   double nextOutput = interval;
   for (std::int64_t step = 1; step <= result.steps; ++step) {
     const double time = static_cast<double>(step) * settings.timeStep;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -254,7 +255,12 @@ ChainFit chainFromProfileTolerance(const RevolutionProfile& profile, double tole
     auto unreachable = [&](const std::string& why) {
       char figure[64];
       std::snprintf(figure, sizeof figure, "%.3g m", best.sideDeviation);
-      return std::invalid_argument("tolerance " + std::to_string(tolerance) + " m cannot be met: " +
+      // The tolerance as given (shortest round trip): std::to_string's "%f" wrote 1e-300 as
+      // 0.000000.
+      char given[32];
+      const auto written = std::to_chars(given, given + sizeof given, tolerance);
+      return std::invalid_argument("tolerance " + std::string(given, written.ptr) +
+                                   " m cannot be met: " +
                                    why + " (" + figure + " with " + std::to_string(hi) +
                                    " spheres)");
     };

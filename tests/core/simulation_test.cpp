@@ -196,6 +196,23 @@ TEST(RunSimulation, ObserverGetsTimeZeroFirstThenIntervals) {
   every.progress.reserve(250);
   runSimulation(quiet, fresh, {0.25, 1e-3, 0.0, Vec3::Zero()}, every);
   EXPECT_EQ(every.outputs.size(), 251u);
+  // An interval no longer than the step is every step too, at the same times: equal to the
+  // step, just under it, and so short (1e-300 s) that adding it to 0.001 s changes nothing
+  // (counted up interval by interval, that never reached the first step).
+  for (double interval : {1e-3, 0.999e-3, 1e-12, 1e-300}) {
+    Recorder fine;
+    runSimulation(quiet, fresh, {0.25, 1e-3, interval, Vec3::Zero()}, fine);
+    ASSERT_EQ(fine.outputs.size(), every.outputs.size()) << interval;
+    for (std::size_t i = 0; i < fine.outputs.size(); ++i)
+      EXPECT_EQ(fine.outputs[i].time, every.outputs[i].time) << interval;
+  }
+  // Just over the step: the first step at or past each multiple of the interval, so the
+  // first output after t = 0 is at 2 ms, and one output fewer than every step.
+  Recorder coarse;
+  runSimulation(quiet, fresh, {0.25, 1e-3, 1.001e-3, Vec3::Zero()}, coarse);
+  ASSERT_GE(coarse.outputs.size(), 3u);
+  EXPECT_NEAR(coarse.outputs[1].time, 2e-3, 1e-15);
+  EXPECT_EQ(coarse.outputs.size(), every.outputs.size() - 1);
 }
 
 // A whole run, twice: identical final states bit for bit.

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -163,6 +164,24 @@ TEST(ChainFromProfileTolerance, MeetsToleranceAndOneFewerFails) {
   }
   // A loose tolerance is met by one sphere.
   EXPECT_EQ(chainFromProfileTolerance(profile, 1.0).chain.size(), 1);
+}
+
+// A tolerance that cannot be met says so with the tolerance as given, to the last digit, not
+// as "%f" would write it (1e-300 was "0.000000").
+TEST(ChainFromProfileTolerance, UnreachableToleranceIsQuotedAsGiven) {
+  // A double cone: its deviation stalls at the off-axis corner (0.0054 m from 16 spheres on).
+  const RevolutionProfile flatEnded{{{-0.1, 0.0}, {0.0, 0.05}, {0.1, 0.0}}};
+  for (double tolerance : {1e-300, 1.2345678901234567e-9}) {
+    try {
+      chainFromProfileTolerance(flatEnded, tolerance);
+      ADD_FAILURE() << "met " << tolerance;
+    } catch (const std::invalid_argument& e) {
+      char given[32];
+      const auto end = std::to_chars(given, given + sizeof given, tolerance).ptr;
+      const std::string expected = "tolerance " + std::string(given, end) + " m cannot be met";
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
 }
 
 void expectInvalid(const RevolutionProfile& p, const std::string& needle) {
