@@ -170,17 +170,14 @@ class FailureLocator : public nlohmann::json_sax<Json> {
     stack_.pop_back();
     return value();
   }
+  explicit FailureLocator(const std::string& text) : text_(text) {}
+
   bool parse_error(std::size_t position, const std::string& lastToken,
                    const nlohmann::detail::exception& ex) override {
     failed = true;
-    // nlohmann writes control characters of the token as "<U+000A>" (8 characters for 1).
-    std::size_t raw = lastToken.size();
-    for (std::size_t at = lastToken.find("<U+"); at != std::string::npos;
-         at = lastToken.find("<U+", at + 1))
-      raw = raw >= 7 ? raw - 7 : 0;
-    tokenStart = position > raw ? position - raw : 0;
-    path = currentPath();
     message = ex.what();
+    tokenStart = offendingTokenStart(position, lastToken);
+    path = currentPath();
     // Drop nlohmann's "[json.exception.parse_error.101] " and "parse error at line 4, column
     // 0: " (where it stopped reading; the reader reports where the offending token began).
     if (const auto close = message.find("] ");
@@ -199,6 +196,39 @@ class FailureLocator : public nlohmann::json_sax<Json> {
     std::string key;
   };
   std::vector<Frame> stack_;
+  const std::string& text_;
+
+  // Where the token that failed begins. `position` is just past it (bytes read so far).
+  // nlohmann's lexer restarts its token text only at a string or a number, so `lastToken`
+  // runs from the last string or number through the failing token: its start is the
+  // failing token's start only when that token is a string or a number. A structural
+  // character is the last byte read; a literal is its own length back; an invalid literal is
+  // the run of letters that ends at (or just before) the byte that broke it.
+  std::size_t offendingTokenStart(std::size_t position, const std::string& lastToken) const {
+    const std::size_t end = std::min(position, text_.size());
+    const auto back = [&](std::size_t n) { return end > n ? end - n : 0; };
+    const auto unexpected = [&](const char* what) {
+      return message.find(std::string("unexpected ") + what) != std::string::npos;
+    };
+    if (unexpected("end of input")) return text_.size();
+    if (unexpected("'")) return back(1);  // '[', '{', ']', '}', ':' or ','
+    if (unexpected("true literal") || unexpected("null literal")) return back(4);
+    if (unexpected("false literal")) return back(5);
+    if (message.find("invalid literal") != std::string::npos && end > 0) {
+      const auto letter = [](char c) { return c >= 'a' && c <= 'z'; };
+      std::size_t i = end - 1;  // the byte that broke the literal
+      if (!letter(text_[i]) && i > 0) --i;
+      while (i > 0 && letter(text_[i - 1])) --i;
+      return i;
+    }
+    // A string or a number: the whole of lastToken, where nlohmann writes a control
+    // character as "<U+000A>" (8 characters for 1).
+    std::size_t raw = lastToken.size();
+    for (std::size_t at = lastToken.find("<U+"); at != std::string::npos;
+         at = lastToken.find("<U+", at + 1))
+      raw = raw >= 7 ? raw - 7 : 0;
+    return back(raw);
+  }
 
   bool value() {
     if (!stack_.empty() && stack_.back().isArray) ++stack_.back().index;
@@ -227,7 +257,7 @@ std::pair<std::size_t, std::size_t> lineColumn(const std::string& text, std::siz
 
 [[noreturn]] void throwParseFailure(const std::string& text, const std::string& file,
                                     const std::string& domMessage) {
-  FailureLocator locator;
+  FailureLocator locator(text);
   Json::sax_parse(text, &locator, nlohmann::detail::input_format_t::json, false);
   std::string problem = "JSON does not parse";
   if (!locator.failed) {

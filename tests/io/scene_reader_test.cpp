@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "geometry/revolution_profile.h"
@@ -83,9 +84,33 @@ TEST_F(SceneReader, ParseErrorGivesLineAndColumn) {
     readScene(write("{\n \"duration\": 1,\n \"time_step\": tru\n}"));
     FAIL();
   } catch (const InputError& e) {
-    // Where the bad token begins (nlohmann says where it stopped reading: line 4).
-    EXPECT_NE(std::string(e.what()).find("line 3, column 2:"), std::string::npos) << e.what();
+    // Where the bad token "tru" begins (nlohmann says where it stopped reading: line 4).
+    EXPECT_NE(std::string(e.what()).find("line 3, column 15:"), std::string::npos) << e.what();
     EXPECT_EQ(e.key(), "time_step");
+  }
+  // Each kind of failing token at its own first byte: a structural character, a literal, a
+  // string, a number, an invalid literal broken by a delimiter or by a letter, the end of
+  // input. (nlohmann's token text runs from the last string or number, so its length alone
+  // pointed at "a" in all but two of these.)
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"a": [1, 2})", "column 12:"},     // '}' where ']' belongs
+      {R"({"a": [1,, 2]})", "column 10:"},   // the second ','
+      {R"({"a" true})", "column 6:"},        // a literal where ':' belongs
+      {R"({"a" 1})", "column 6:"},           // a number where ':' belongs
+      {R"({"a": 1 "b": 2})", "column 9:"},   // a string where ',' belongs
+      {R"({"a": [1, tru]})", "column 11:"},  // an invalid literal, broken by ']'
+      {R"({"a": trux})", "column 7:"},       // broken by a letter
+      {R"({"a": 1.x})", "column 7:"},        // an invalid number
+      {R"({"a": [1, 2)", "column 12:"},      // the end of input, one past the last byte
+  };
+  for (const auto& [text, where] : cases) {
+    try {
+      readScene(write(text));
+      ADD_FAILURE() << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("line 1, ") + where), std::string::npos)
+          << text << ": " << e.what();
+    }
   }
   // An overflowing number has no position in nlohmann's message; the reader finds it.
   try {
