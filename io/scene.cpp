@@ -269,7 +269,11 @@ std::pair<std::size_t, std::size_t> lineColumn(const std::string& text, std::siz
                    ? "number out of range (it would be infinite): " + clip(locator.message, 80)
                    : clip(locator.message, 160);
   }
-  throw InputError(file, locator.path, "", problem);
+  // The path into a deeply nested value (an unclosed "[[[[..." of 10^5 levels) would make a
+  // line of 300 KB: its two ends are what locates it.
+  std::string path = locator.path;
+  if (path.size() > 120) path = path.substr(0, 60) + "..." + path.substr(path.size() - 50);
+  throw InputError(file, path, "", problem);
 }
 
 // --- Geometry and mass ---------------------------------------------------------------------

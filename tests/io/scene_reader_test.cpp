@@ -103,6 +103,15 @@ TEST_F(SceneReader, ParseErrorGivesLineAndColumn) {
       {R"({"a": 1.x})", "column 7:"},        // an invalid number
       {R"({"a": [1, 2)", "column 12:"},      // the end of input, one past the last byte
   };
+  // An unclosed nest of 10^5 arrays: still one short line, with both ends of the path.
+  try {
+    readScene(write(R"({"duration": 1, "bodies": )" + std::string(100000, '[')));
+    ADD_FAILURE() << "parsed";
+  } catch (const InputError& e) {
+    EXPECT_LT(std::string(e.what()).size(), 400u);
+    EXPECT_EQ(e.key().rfind("bodies[0][0]", 0), 0u) << e.key();
+    EXPECT_NE(e.key().find("..."), std::string::npos) << e.key();
+  }
   for (const auto& [text, where] : cases) {
     try {
       readScene(write(text));
