@@ -29,8 +29,9 @@ bool spinUntil(std::chrono::microseconds spin, Ready ready) {
 
 ThreadPool::ThreadPool(int threads, std::chrono::microseconds spin) : spin_(spin) {
   const int workers = std::max(threads, 1) - 1;
+  cursors_ = std::vector<Cursor>(static_cast<std::size_t>(workers + 1));
   workers_.reserve(static_cast<std::size_t>(workers));
-  for (int w = 0; w < workers; ++w) workers_.emplace_back([this] { workerLoop(); });
+  for (int w = 0; w < workers; ++w) workers_.emplace_back([this, w] { workerLoop(w + 1); });
 }
 
 ThreadPool::~ThreadPool() {
@@ -43,7 +44,7 @@ ThreadPool::~ThreadPool() {
   for (std::thread& t : workers_) t.join();
 }
 
-void ThreadPool::workerLoop() {
+void ThreadPool::workerLoop(int self) {
   std::uint64_t seen = 0;
   for (;;) {
     spinUntil(spin_, [&] { return generation_.load(std::memory_order_acquire) != seen; });
@@ -59,7 +60,7 @@ void ThreadPool::workerLoop() {
       seen = generation_.load(std::memory_order_relaxed);
       ++inside_;  // the job's fields stay as they are until this worker leaves
     }
-    runTasks();
+    runTasks(self);
     {
       std::lock_guard lock(mutex_);
       --inside_;
@@ -67,22 +68,28 @@ void ThreadPool::workerLoop() {
   }
 }
 
-void ThreadPool::runTasks() {
-  for (;;) {
-    const int k = next_.fetch_add(1, std::memory_order_relaxed);
-    if (k >= count_) return;
-    try {
-      (*task_)(k);
-    } catch (...) {
-      std::lock_guard lock(mutex_);
-      if (failedAt_ < 0 || k < failedAt_) {
-        failedAt_ = k;
-        failure_ = std::current_exception();
+void ThreadPool::runTasks(int self) {
+  const int threads = threadCount();
+  for (int b = 0; b < threads; ++b) {
+    const int block = (self + b) % threads;
+    std::atomic<int>& next = cursors_[static_cast<std::size_t>(block)].next;
+    const int end = blockBegin(block + 1);
+    for (;;) {
+      const int k = next.fetch_add(1, std::memory_order_relaxed);
+      if (k >= end) break;
+      try {
+        (*task_)(k);
+      } catch (...) {
+        std::lock_guard lock(mutex_);
+        if (failedAt_ < 0 || k < failedAt_) {
+          failedAt_ = k;
+          failure_ = std::current_exception();
+        }
       }
-    }
-    if (completed_.fetch_add(1, std::memory_order_acq_rel) + 1 == count_) {
-      std::lock_guard lock(mutex_);  // the caller may be waiting on done_
-      done_.notify_one();
+      if (completed_.fetch_add(1, std::memory_order_acq_rel) + 1 == count_) {
+        std::lock_guard lock(mutex_);  // the caller may be waiting on done_
+        done_.notify_one();
+      }
     }
   }
 }
@@ -103,7 +110,8 @@ void ThreadPool::parallelFor(int count, const std::function<void(int)>& task) {
   }
   task_ = &task;
   count_ = count;
-  next_.store(0, std::memory_order_relaxed);
+  for (int t = 0; t < threadCount(); ++t)
+    cursors_[static_cast<std::size_t>(t)].next.store(blockBegin(t), std::memory_order_relaxed);
   completed_.store(0, std::memory_order_relaxed);
   failedAt_ = -1;
   failure_ = nullptr;
@@ -111,7 +119,7 @@ void ThreadPool::parallelFor(int count, const std::function<void(int)>& task) {
   const bool anySleeping = sleepers_ > 0;
   lock.unlock();
   if (anySleeping) wake_.notify_all();
-  runTasks();
+  runTasks(0);
   // Every task has returned once completed_ == count (the workers that joined may still be
   // on their way out; the next parallelFor waits for them).
   const auto allDone = [&] { return completed_.load(std::memory_order_acquire) == count; };

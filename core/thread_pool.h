@@ -41,8 +41,8 @@ class ThreadPool {
   void parallelFor(int count, const std::function<void(int)>& task);
 
  private:
-  void workerLoop();
-  void runTasks();
+  void workerLoop(int self);
+  void runTasks(int self);
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
@@ -56,7 +56,20 @@ class ThreadPool {
   // The current job, written under mutex_ while inside_ == 0 (no worker reads it then).
   const std::function<void(int)>* task_ = nullptr;
   int count_ = 0;
-  std::atomic<int> next_{0};       // next k to hand out
+  // Thread t (the caller is 0, worker w is w + 1) owns the block of tasks
+  // [blockBegin(t), blockBegin(t + 1)): it runs its own block first, in order, then takes what
+  // is left of the others'. So the same thread runs the same k in each parallel pass of a step
+  // and from step to step, and a chunk's data stays in that thread's cache. (Taking tasks from
+  // one shared counter gave each pass its own mapping. On the 2-vCPU VM, where a cache line
+  // passed between the cores costs 230 ns, two threads then took 7-9% longer at 72,200 bodies;
+  // docs/performance.md.)
+  struct alignas(64) Cursor {
+    std::atomic<int> next{0};
+  };
+  std::vector<Cursor> cursors_;  // per thread: the next k of its block
+  int blockBegin(int t) const {
+    return static_cast<int>(static_cast<long long>(count_) * t / threadCount());
+  }
   std::atomic<int> completed_{0};  // tasks returned (or thrown)
   int failedAt_ = -1;              // under mutex_
   std::exception_ptr failure_;

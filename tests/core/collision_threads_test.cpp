@@ -8,8 +8,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstring>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "core/broadphase.h"
@@ -300,6 +302,21 @@ TEST(ThreadPool, RunsEveryTaskOnceAndRethrowsTheLowestFailure) {
     }
   }
   pool.parallelFor(0, [](int) { FAIL(); });
+  // Each thread owns a block of the tasks and then takes what is left of the others': every
+  // count (fewer tasks than threads, blocks of uneven sizes) runs each task once, also when
+  // one block's tasks are slow and the other threads take them over.
+  for (int count = 1; count <= 9; ++count) {
+    for (bool slowFirstBlock : {false, true}) {
+      std::vector<std::atomic<int>> once(static_cast<std::size_t>(count));
+      pool.parallelFor(count, [&](int k) {
+        if (slowFirstBlock && k < (count + 3) / 4)
+          std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        ++once[static_cast<std::size_t>(k)];
+      });
+      for (int k = 0; k < count; ++k)
+        EXPECT_EQ(once[static_cast<std::size_t>(k)].load(), 1) << count << " tasks, task " << k;
+    }
+  }
 }
 
 TEST(CollisionThreads, BadThreadCountIsRejected) {
