@@ -50,44 +50,68 @@ std::string prettyJson(const OrderedJson& value) {
   return out;
 }
 
+PrettyObjectWriter::PrettyObjectWriter(std::string& out) : out_(out) { out_ += "{"; }
+
+void PrettyObjectWriter::key(std::string_view name) {
+  out_ += fields_++ > 0 ? ",\n  " : "\n  ";
+  out_ += OrderedJson(name).dump() + ": ";
+}
+
+void PrettyObjectWriter::field(std::string_view name, const OrderedJson& value) {
+  key(name);
+  writePretty(out_, value, 2);
+}
+
+void PrettyObjectWriter::beginArrayElement(std::size_t index) {
+  out_ += index == 0 ? "[\n    " : ",\n    ";
+}
+
+void PrettyObjectWriter::writeArrayElement(const OrderedJson& element) {
+  writePretty(out_, element, 4);
+}
+
+void PrettyObjectWriter::endArray(std::size_t count) { out_ += count == 0 ? "[]" : "\n  ]"; }
+
+void PrettyObjectWriter::finish() { out_ += fields_ > 0 ? "\n}\n" : "}\n"; }
+
 OrderedJson vectorJson(const Vec3& v) { return OrderedJson::array({v.x(), v.y(), v.z()}); }
 
 OrderedJson quaternionJson(const Quat& q) {
   return OrderedJson::array({q.w(), q.x(), q.y(), q.z()});
 }
 
-OrderedJson bodiesJson(const Scene& scene, std::span<const BodyState> states) {
-  OrderedJson bodies = OrderedJson::array();
-  for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
-    const SceneBody& b = scene.bodies[i];
-    const BodyState& s = states[i];
-    OrderedJson j;
-    j["name"] = b.name;
-    j["position"] = vectorJson(s.positionInertial);
-    j["orientation"] = quaternionJson(s.orientation);
-    j["velocity"] = vectorJson(s.velocityInertial);
-    j["angular_velocity"] = vectorJson(s.omegaBody);
-    j["geometry"] = b.geometryType;
-    // The element model that answered the body's pairs ("auto" resolved), so a reader knows
-    // which of the spheres / deviation fields apply.
-    if (!b.model.empty()) j["model"] = b.model;
-    j["spheres"] = b.sphereCount;
-    if (b.canalDeviation) j["canal_deviation"] = *b.canalDeviation;
-    if (b.chainDeviation) j["chain_deviation"] = *b.chainDeviation;
-    if (b.chainSideDeviation) j["chain_side_deviation"] = *b.chainSideDeviation;
-    j["mass"] = b.mass.mass;
-    bodies.push_back(std::move(j));
-  }
-  return bodies;
+OrderedJson bodyJson(const SceneBody& b, const BodyState& s) {
+  OrderedJson j;
+  j["name"] = b.name;
+  j["position"] = vectorJson(s.positionInertial);
+  j["orientation"] = quaternionJson(s.orientation);
+  j["velocity"] = vectorJson(s.velocityInertial);
+  j["angular_velocity"] = vectorJson(s.omegaBody);
+  j["geometry"] = b.geometryType;
+  // The element model that answered the body's pairs ("auto" resolved), so a reader knows
+  // which of the spheres / deviation fields apply.
+  if (!b.model.empty()) j["model"] = b.model;
+  j["spheres"] = b.sphereCount;
+  if (b.canalDeviation) j["canal_deviation"] = *b.canalDeviation;
+  if (b.chainDeviation) j["chain_deviation"] = *b.chainDeviation;
+  if (b.chainSideDeviation) j["chain_side_deviation"] = *b.chainSideDeviation;
+  j["mass"] = b.mass.mass;
+  return j;
 }
 
-void addTotals(OrderedJson& out, const SystemTotals& initial, const SystemTotals& final) {
-  out["energy"] = {{"initial", initial.energy}, {"final", final.energy}};
-  out["kinetic_energy"] = {{"initial", initial.kineticEnergy}, {"final", final.kineticEnergy}};
-  out["linear_momentum"] = {{"initial", vectorJson(initial.linearMomentum)},
-                            {"final", vectorJson(final.linearMomentum)}};
-  out["angular_momentum"] = {{"initial", vectorJson(initial.angularMomentum)},
-                             {"final", vectorJson(final.angularMomentum)}};
+void writeBodies(PrettyObjectWriter& out, const Scene& scene, std::span<const BodyState> states) {
+  out.arrayField("bodies", scene.bodies.size(),
+                 [&](std::size_t i) { return bodyJson(scene.bodies[i], states[i]); });
+}
+
+void writeTotals(PrettyObjectWriter& out, const SystemTotals& initial, const SystemTotals& final) {
+  out.field("energy", {{"initial", initial.energy}, {"final", final.energy}});
+  out.field("kinetic_energy",
+            {{"initial", initial.kineticEnergy}, {"final", final.kineticEnergy}});
+  out.field("linear_momentum", {{"initial", vectorJson(initial.linearMomentum)},
+                                {"final", vectorJson(final.linearMomentum)}});
+  out.field("angular_momentum", {{"initial", vectorJson(initial.angularMomentum)},
+                                 {"final", vectorJson(final.angularMomentum)}});
 }
 
 OrderedJson countersJson(const HierarchyCounters& c) {
@@ -126,7 +150,7 @@ OrderedJson timeStepSafetyJson(const Scene& scene, const TimeStepSafetyStats& st
   return out;
 }
 
-OrderedJson collideJson(const Scene& scene, const CollisionService& service,
+std::string collideText(const Scene& scene, const CollisionService& service,
                         std::span<const BodyState> before, std::span<const BodyState> after,
                         const CollisionReport& report) {
   std::vector<double> total(report.contacts.size(), 0.0);
@@ -135,29 +159,29 @@ OrderedJson collideJson(const Scene& scene, const CollisionService& service,
     total[imp.contactIndex] += imp.impulse;
     ++applied[imp.contactIndex];
   }
-  OrderedJson contacts = OrderedJson::array();
-  for (std::size_t k = 0; k < report.contacts.size(); ++k) {
+  std::string text;
+  PrettyObjectWriter out(text);
+  out.field("scene", scene.name);
+  writeBodies(out, scene, after);
+  out.arrayField("contacts", report.contacts.size(), [&](std::size_t k) {
     const Contact& c = report.contacts[k];
-    contacts.push_back({{"body_a", scene.bodies[c.bodyA].name},
-                        {"body_b", scene.bodies[c.bodyB].name},
-                        {"point", vectorJson(c.pointInertial)},
-                        {"normal", vectorJson(c.normalInertial)},
-                        {"impulse", total[k]},
-                        {"depth", c.depth},
-                        {"touching_element_pairs", c.touchingElementPairs},
-                        {"impulses_applied", applied[k]}});
-  }
-  OrderedJson out;
-  out["scene"] = scene.name;
-  out["bodies"] = bodiesJson(scene, after);
-  out["contacts"] = std::move(contacts);
-  out["impulses"] = report.impulses.size();
-  out["sweeps"] = report.sweeps;
-  out["sweep_limit_reached"] = report.sweepLimitReached;
-  addTotals(out, systemTotals(service, before, scene.gravity),
-            systemTotals(service, after, scene.gravity));
-  out["hierarchy"] = countersJson(report.counters);
-  return out;
+    return OrderedJson{{"body_a", scene.bodies[c.bodyA].name},
+                       {"body_b", scene.bodies[c.bodyB].name},
+                       {"point", vectorJson(c.pointInertial)},
+                       {"normal", vectorJson(c.normalInertial)},
+                       {"impulse", total[k]},
+                       {"depth", c.depth},
+                       {"touching_element_pairs", c.touchingElementPairs},
+                       {"impulses_applied", applied[k]}};
+  });
+  out.field("impulses", report.impulses.size());
+  out.field("sweeps", report.sweeps);
+  out.field("sweep_limit_reached", report.sweepLimitReached);
+  writeTotals(out, systemTotals(service, before, scene.gravity),
+              systemTotals(service, after, scene.gravity));
+  out.field("hierarchy", countersJson(report.counters));
+  out.finish();
+  return text;
 }
 
 }  // namespace scatter::io

@@ -131,17 +131,19 @@ void RunOutputs::onCollisions(double time, const CollisionReport& report) {
 }
 
 std::string summaryText(const Scene& scene, const SimulationResult& result) {
-  OrderedJson out;
-  out["scene"] = scene.name;
-  out["bodies"] = bodiesJson(scene, result.finalStates);
-  out["collisions"] = result.impulses;
-  out["steps"] = result.steps;
-  out["time"] = static_cast<double>(result.steps) * scene.timeStep;
-  addTotals(out, result.initial, result.final);
-  out["sweep_limit_hits"] = result.sweepLimitHits;
-  out["hierarchy"] = countersJson(result.counters);
-  out["time_step_safety"] = timeStepSafetyJson(scene, result.timeStepSafety);
-  return prettyJson(out);
+  std::string text;
+  PrettyObjectWriter out(text);
+  out.field("scene", scene.name);
+  writeBodies(out, scene, result.finalStates);
+  out.field("collisions", result.impulses);
+  out.field("steps", result.steps);
+  out.field("time", static_cast<double>(result.steps) * scene.timeStep);
+  writeTotals(out, result.initial, result.final);
+  out.field("sweep_limit_hits", result.sweepLimitHits);
+  out.field("hierarchy", countersJson(result.counters));
+  out.field("time_step_safety", timeStepSafetyJson(scene, result.timeStepSafety));
+  out.finish();
+  return text;
 }
 
 void RunOutputs::commit(const SimulationResult& result) {

@@ -163,9 +163,7 @@ int collide(const CollideOptions& options) {
       return kExitRunFailed;
     }
   }
-  const io::OrderedJson answer =
-      io::collideJson(scene, service.service(), before, service.states(), report);
-  std::cout << io::prettyJson(answer);
+  std::cout << io::collideText(scene, service.service(), before, service.states(), report);
   std::cout.flush();
   if (!std::cout) {
     reportError("collide: cannot write to standard output");
