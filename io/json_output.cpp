@@ -1,5 +1,9 @@
 #include "io/json_output.h"
 
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+
 namespace scatter::io {
 namespace {
 
@@ -10,34 +14,90 @@ bool isFlatArray(const OrderedJson& v) {
   return true;
 }
 
+// A string as dump() spells it: printable ASCII other than '"' and '\\' goes as it is, the
+// rest through dump() (escapes, UTF-8).
+void appendString(std::string& out, std::string_view text) {
+  for (char c : text)
+    if (c < 0x20 || c > 0x7e || c == '"' || c == '\\') {
+      out += OrderedJson(text).dump();
+      return;
+    }
+  out += '"';
+  out += text;
+  out += '"';
+}
+
+// A scalar as dump() spells it, appended in place: dump() returned a new string for each
+// number, and the numbers are most of an output. A double goes through the Grisu2 that
+// nlohmann's dump itself uses (shortest round trip, "1.0" for an integral value); the test
+// compares the two over a million doubles.
+void appendScalar(std::string& out, const OrderedJson& v) {
+  char buffer[64];
+  switch (v.type()) {
+    case OrderedJson::value_t::number_float: {
+      const double x = v.get<double>();
+      if (!std::isfinite(x)) {
+        out += "null";  // as dump() writes it
+        return;
+      }
+      out.append(buffer, nlohmann::detail::to_chars(buffer, buffer + sizeof buffer, x));
+      return;
+    }
+    case OrderedJson::value_t::number_integer:
+      out.append(buffer, std::to_chars(buffer, buffer + sizeof buffer,
+                                       v.get<std::int64_t>()).ptr);
+      return;
+    case OrderedJson::value_t::number_unsigned:
+      out.append(buffer, std::to_chars(buffer, buffer + sizeof buffer,
+                                       v.get<std::uint64_t>()).ptr);
+      return;
+    case OrderedJson::value_t::string:
+      appendString(out, v.get_ref<const std::string&>());
+      return;
+    default:
+      out += v.dump();  // null, booleans, and anything structured
+  }
+}
+
+void newLineAndPad(std::string& out, int width) {
+  out += '\n';
+  out.append(static_cast<std::size_t>(width), ' ');
+}
+
 void writePretty(std::string& out, const OrderedJson& v, int indent) {
-  const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
   if (v.is_object() && !v.empty()) {
-    out += "{\n";
+    out += '{';
     bool first = true;
     for (const auto& [key, value] : v.items()) {
-      if (!first) out += ",\n";
+      if (!first) out += ',';
       first = false;
-      out += pad + OrderedJson(key).dump() + ": ";
+      newLineAndPad(out, indent + 2);
+      appendString(out, key);
+      out += ": ";
       writePretty(out, value, indent + 2);
     }
-    out += "\n" + std::string(static_cast<std::size_t>(indent), ' ') + "}";
+    newLineAndPad(out, indent);
+    out += '}';
   } else if (v.is_array() && !v.empty() && !isFlatArray(v)) {
-    out += "[\n";
+    out += '[';
     bool first = true;
     for (const auto& value : v) {
-      if (!first) out += ",\n";
+      if (!first) out += ',';
       first = false;
-      out += pad;
+      newLineAndPad(out, indent + 2);
       writePretty(out, value, indent + 2);
     }
-    out += "\n" + std::string(static_cast<std::size_t>(indent), ' ') + "]";
+    newLineAndPad(out, indent);
+    out += ']';
   } else if (v.is_array()) {
-    out += "[";
-    for (std::size_t k = 0; k < v.size(); ++k) out += (k ? ", " : "") + v[k].dump();
-    out += "]";
+    out += '[';
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      if (k) out += ", ";
+      appendScalar(out, v[k]);
+    }
+    out += ']';
   } else {
-    out += v.dump();
+    appendScalar(out, v);
   }
 }
 
@@ -54,7 +114,8 @@ PrettyObjectWriter::PrettyObjectWriter(std::string& out) : out_(out) { out_ += "
 
 void PrettyObjectWriter::key(std::string_view name) {
   out_ += fields_++ > 0 ? ",\n  " : "\n  ";
-  out_ += OrderedJson(name).dump() + ": ";
+  appendString(out_, name);
+  out_ += ": ";
 }
 
 void PrettyObjectWriter::field(std::string_view name, const OrderedJson& value) {

@@ -1,10 +1,12 @@
-// io::PrettyObjectWriter writes, field by field, exactly the text prettyJson writes for the
-// same object: scalars of every kind, nested objects, flat and empty arrays, arrays of
+// io::prettyJson spells every scalar as nlohmann's dump() does (it appends numbers in place),
+// and io::PrettyObjectWriter writes, field by field, exactly the text prettyJson writes for
+// the same object: scalars of every kind, nested objects, flat and empty arrays, arrays of
 // objects (also objects holding arrays of objects, and empty ones), keys that need escaping;
 // and over random documents of that shape from a fixed seed.
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <string>
@@ -61,6 +63,44 @@ TEST(PrettyObjectWriter, SameTextAsPrettyJsonForEveryKindOfField) {
   PrettyObjectWriter none(empty);
   none.finish();
   EXPECT_EQ(empty, prettyJson(OrderedJson::object()));
+}
+
+// Every scalar is spelled as nlohmann's dump() spells it (the writer appends numbers in place
+// instead of calling dump() for each): doubles from random bit patterns (subnormals, huge and
+// tiny exponents, both zeros), integral values either side of the switch to exponent form,
+// infinity and NaN (written null), integers at their limits, strings that need escaping and
+// ones in UTF-8.
+TEST(PrettyJson, ScalarsAreSpelledAsDumpSpellsThem) {
+  std::mt19937_64 rng(777);
+  std::vector<OrderedJson> values;
+  for (int i = 0; i < 1000000; ++i) {
+    std::uint64_t bits = rng();
+    double x;
+    std::memcpy(&x, &bits, sizeof x);
+    values.emplace_back(x);
+  }
+  for (double x : {0.0, -0.0, 1.0, -1.0, 0.1, 1e15, 1e16, 1e17, 123456789012345678.0, 1e-5, 1e-7,
+                   5e-324, 2.2250738585072014e-308, 1.7976931348623157e308, 9007199254740993.0,
+                   std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()})
+    values.emplace_back(x);
+  for (double scale = 1e-20; scale < 1e25; scale *= 10.0)
+    for (double m : {1.0, 1.5, 9.999999999999998}) values.emplace_back(m * scale);
+  values.emplace_back(std::numeric_limits<std::int64_t>::min());
+  values.emplace_back(std::numeric_limits<std::int64_t>::max());
+  values.emplace_back(std::numeric_limits<std::uint64_t>::max());
+  values.emplace_back(0);
+  values.emplace_back(-7);
+  for (const char* text : {"plain", "", "quote \" and backslash \\", "tab\tnewline\n",
+                           "\x01 control", "caf\xc3\xa9", "\x7f del"})
+    values.emplace_back(text);
+  values.emplace_back(true);
+  values.emplace_back(false);
+  values.emplace_back(nullptr);
+  for (const OrderedJson& v : values) {
+    ASSERT_EQ(prettyJson(v), v.dump() + "\n") << v.dump();
+    const OrderedJson flat = OrderedJson::array({v, v});
+    ASSERT_EQ(prettyJson(flat), "[" + v.dump() + ", " + v.dump() + "]\n");
+  }
 }
 
 OrderedJson randomValue(std::mt19937_64& rng, int depth) {
