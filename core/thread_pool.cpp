@@ -75,6 +75,9 @@ void ThreadPool::runTasks(int self) {
     std::atomic<int>& next = cursors_[static_cast<std::size_t>(block)].next;
     const int end = blockBegin(block + 1);
     for (;;) {
+      // A block that is done is only read: with many threads, each looks at every block once
+      // a job, and a write there would pull the line from every other core.
+      if (next.load(std::memory_order_relaxed) >= end) break;
       const int k = next.fetch_add(1, std::memory_order_relaxed);
       if (k >= end) break;
       try {
