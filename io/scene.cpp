@@ -28,9 +28,11 @@ constexpr double kUnitQuaternionTolerance = 1e-9;
 // simulation anyone waits for; it would also overflow the step counter's double arithmetic.
 constexpr double kMaxSteps = 1e10;
 
-// Scene files are small; a bigger file is most likely the wrong file (or a device that never
-// ends), and reading it whole would be the hang the contract forbids.
-constexpr std::size_t kMaxSceneBytes = std::size_t{64} << 20;
+// A scene of 10^6 sphere bodies is 176 MB of JSON; it reads in about 18 s and 2 GB, its DOM
+// included. A file much bigger than that is most likely the wrong file (or a device that never
+// ends), and reading it whole would be the hang the contract forbids. (The cap was 64 MiB,
+// which kept 10^6-body scenes, issue 5's scale, from the command line.)
+constexpr std::size_t kMaxSceneBytes = std::size_t{512} << 20;
 
 // Messages stay one short line even when they quote input.
 std::string clip(std::string s, std::size_t limit = 60) {
@@ -845,7 +847,9 @@ Scene readScene(const std::filesystem::path& file) {
     text.append(buffer, n);
     if (text.size() > kMaxSceneBytes) {
       std::fclose(f);
-      throw InputError(fileName, "", "", "is larger than 64 MiB: not a scene file");
+      throw InputError(fileName, "", "",
+                       "is larger than " + std::to_string(kMaxSceneBytes >> 20) +
+                           " MiB: not a scene file");
     }
   }
   const bool readFailed = std::ferror(f) != 0;

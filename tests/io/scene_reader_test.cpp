@@ -79,6 +79,18 @@ TEST_F(SceneReader, MissingFileAndDirectory) {
   }
 }
 
+// A device that never ends is refused once the read passes the cap (512 MiB, room for a
+// 10^6-body scene of 176 MB), not read until memory runs out.
+TEST_F(SceneReader, ADeviceThatNeverEndsIsRefusedAtTheCap) {
+  if (!std::filesystem::exists("/dev/zero")) GTEST_SKIP() << "no /dev/zero";
+  try {
+    readScene("/dev/zero");
+    FAIL() << "read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("larger than 512 MiB"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(SceneReader, ParseErrorGivesLineAndColumn) {
   try {
     readScene(write("{\n \"duration\": 1,\n \"time_step\": tru\n}"));
