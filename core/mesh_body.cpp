@@ -1,6 +1,8 @@
 #include "core/mesh_body.h"
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -11,11 +13,24 @@ namespace scatter {
 MeshBody makeMeshBody(TriangleMesh mesh, BvhKind bvhKind) {
   MeshBody body;
   body.unitDensity = meshMassProperties(mesh);
-  if (!(body.unitDensity.volume > 0.0))
+  const MeshMassProperties& unit = body.unitDensity;
+  // The integrals grow as size^3 (volume) to size^5 (inertia): far enough from metres they
+  // overflow, or underflow to nothing, in double precision. Said here, never passed on as a
+  // NaN or a zero moment.
+  if (!std::isfinite(unit.volume) || !unit.centroid.allFinite() ||
+      !unit.inertiaAboutCentroid.allFinite())
+    throw std::invalid_argument(
+        "mesh is too large for its mass properties in double precision (they grow as size^5, "
+        "and overflow here): scale it nearer to metres");
+  if (!(unit.volume > 0.0))
     throw std::invalid_argument("mesh encloses no positive volume (open or inward?)");
-  body.centroidMesh = body.unitDensity.centroid;
+  body.centroidMesh = unit.centroid;
   for (Vec3& v : mesh.vertices) v -= body.centroidMesh;
-  body.principal = principalAxes(body.unitDensity.inertiaAboutCentroid);
+  body.principal = principalAxes(unit.inertiaAboutCentroid);
+  if (!(body.principal.moments.minCoeff() >= std::numeric_limits<double>::min()))
+    throw std::invalid_argument(
+        "mesh is too small for its mass properties in double precision (its moments of inertia "
+        "grow as size^5, and underflow here): scale it nearer to metres");
   body.shape = makeMeshShape(std::move(mesh), body.principal.axes, bvhKind);
   return body;
 }

@@ -36,12 +36,24 @@ Ball<D> ballFromSupport(const std::array<Point<D>, D + 1>& s, int count) {
     ball.radius2 = 0.0;
     return ball;
   }
-  // Centre = s0 + A^T lambda, with (A A^T) lambda = |a_i|^2 / 2, rows a_i = s_i - s0.
+  // Centre = s0 + A^T lambda, with (A A^T) lambda = |a_i|^2 / 2, rows a_i = s_i - s0, solved
+  // in units of the support's extent (its largest coordinate offset from s0): lambda is the
+  // same in any unit, and the Gram matrix and the degeneracy test below are then of order one
+  // at any size. (In metres, a mesh scaled by 1e100 made pow(scale, m) overflow, so every
+  // support looked degenerate and the subset search below never ended; at 1e-100 it
+  // underflowed alike.)
   const int m = count - 1;
+  double extent = 0.0;
+  for (int i = 0; i < m; ++i) extent = std::max(extent, (s[i + 1] - s[0]).cwiseAbs().maxCoeff());
+  if (!(extent > 0.0)) {  // every support point is s0
+    ball.center = s[0];
+    ball.radius2 = 0.0;
+    return ball;
+  }
   Eigen::MatrixXd a(m, D);
   Eigen::VectorXd rhs(m);
   for (int i = 0; i < m; ++i) {
-    a.row(i) = (s[i + 1] - s[0]).transpose();
+    a.row(i) = ((s[i + 1] - s[0]) / extent).transpose();
     rhs(i) = 0.5 * a.row(i).squaredNorm();
   }
   const Eigen::MatrixXd gram = a * a.transpose();
@@ -49,7 +61,7 @@ Ball<D> ballFromSupport(const std::array<Point<D>, D + 1>& s, int count) {
   const double scale = gram.cwiseAbs().maxCoeff();
   if (lu.rank() == m && std::abs(gram.determinant()) > 1e-20 * std::pow(scale, m)) {
     const Eigen::VectorXd lambda = lu.solve(rhs);
-    ball.center = s[0] + a.transpose() * lambda;
+    ball.center = s[0] + extent * (a.transpose() * lambda);
     ball.radius2 = (s[0] - ball.center).squaredNorm();
     return ball;
   }

@@ -15,9 +15,16 @@ int dropDegenerateTriangles(TriangleMesh& mesh) {
     const Vec3& a = mesh.vertices[t(0)];
     const Vec3& b = mesh.vertices[t(1)];
     const Vec3& c = mesh.vertices[t(2)];
-    const double longest2 =
-        std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
-    return !((b - a).cross(c - a).norm() > 1e-14 * longest2);
+    // In units of the triangle's largest coordinate difference: the test is the same ratio in
+    // any unit, and its squares then neither underflow nor overflow. (In metres, a mesh scaled
+    // by 1e-100 had every |cross|^2 underflow to zero, and every triangle was dropped.)
+    const Vec3 ab = b - a, ac = c - a, bc = c - b;
+    const double unit =
+        std::max({ab.cwiseAbs().maxCoeff(), ac.cwiseAbs().maxCoeff(), bc.cwiseAbs().maxCoeff()});
+    if (!(unit > 0.0)) return true;  // three equal vertices
+    const Vec3 u = ab / unit, v = ac / unit, w = bc / unit;
+    const double longest2 = std::max({u.squaredNorm(), w.squaredNorm(), v.squaredNorm()});
+    return !(u.cross(v).norm() > 1e-14 * longest2);
   });
   return static_cast<int>(before - mesh.triangles.size());
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "io/mesh_header_check.h"
+#include "io/number_format.h"
 #include "io/scene.h"
 
 namespace scatter::io {
@@ -114,6 +115,20 @@ ImportedMesh importMesh(const std::filesystem::path& file, double scale, const s
   out.joinedVertices = static_cast<int>(collector.vertexCount - joiner.vertices().size());
   out.mesh.vertices = joiner.takeVertices();
   if (out.mesh.triangles.empty()) throw fail("has no triangles");
+  {
+    // Volume, moments and inertia grow as size^3 to size^5: beyond 1e+-60 m (1e+-300 for the
+    // inertia) double precision cannot hold them, and every later check would fail for that
+    // reason under another name ("zero volume", "degenerate").
+    Vec3 lo = out.mesh.vertices.front(), hi = lo;
+    for (const Vec3& v : out.mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    const double size = (hi - lo).maxCoeff();
+    if (!(size >= kMinImportSize && size <= kMaxImportSize))
+      throw fail("is " + formatDouble(size) + " m across after scale " + formatDouble(scale) +
+                 ", outside the " + formatDouble(kMinImportSize) + " to " +
+                 formatDouble(kMaxImportSize) +
+                 " m that double precision holds for its mass properties (size^5): scale it "
+                 "nearer to metres");
+  }
   out.droppedDegenerateTriangles = dropDegenerateTriangles(out.mesh);
   if (out.mesh.triangles.empty()) throw fail("has no triangles that are not degenerate");
   if (out.droppedNonTriangles > 0)

@@ -27,6 +27,10 @@ extern const unsigned kAssimpImportFlags;
 
 // Bounds on what an import may hold, so a hostile file cannot exhaust memory.
 inline constexpr std::size_t kMaxImportTriangles = 20'000'000;
+// The range of sizes (largest extent of the bounding box, m, after scaling) whose mass
+// properties double precision holds: they grow as size^5.
+inline constexpr double kMinImportSize = 1e-60;
+inline constexpr double kMaxImportSize = 1e60;
 
 struct ImportedMesh {
   TriangleMesh mesh;  // file axes, metres (file units times scale)

@@ -374,7 +374,11 @@ void readMeshGeometry(const Reader& in, const Json& g, const std::string& gpath,
     }
     closed = imported.watertight();
     if (closed) {
-      body = std::make_shared<const MeshBody>(makeMeshBody(std::move(imported.mesh), bvh));
+      try {
+        body = std::make_shared<const MeshBody>(makeMeshBody(std::move(imported.mesh), bvh));
+      } catch (const std::invalid_argument& e) {
+        in.fail(fileKey, path.string() + ": " + e.what());
+      }
     } else {
       // Open: no volume, so no centroid; the body origin stays at the mesh's own origin.
       auto open = std::make_shared<MeshBody>();

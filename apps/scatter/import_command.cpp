@@ -2,6 +2,7 @@
 // (docs/interface.md): the mesh described as a body, one JSON object on standard output.
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <optional>
 
 #include "apps/scatter/commands.h"
@@ -10,6 +11,7 @@
 #include "geometry/mesh_profile.h"
 #include "io/json_output.h"
 #include "io/mesh_import.h"
+#include "io/number_format.h"
 #include "io/output_writers.h"
 #include "io/scene.h"
 
@@ -64,8 +66,23 @@ int importMesh(const ImportOptions& options) {
 
   std::optional<MeshBody> body;
   if (imported.watertight()) {
-    body = makeMeshBody(imported.mesh);
+    try {
+      body = makeMeshBody(imported.mesh);
+    } catch (const std::invalid_argument& e) {
+      reportError(options.mesh + ": " + e.what());
+      return kExitBadInput;
+    }
     const MeshMassProperties& unit = body->unitDensity;
+    // The density times the unit-density moments: finite and positive, or the pair of them is
+    // beyond double precision (a null in the answer would look like an open mesh's).
+    const double massAtDensity = density * unit.volume;
+    const Vec3 momentsAtDensity = density * body->principal.moments;
+    if (!std::isfinite(massAtDensity) || !momentsAtDensity.allFinite() ||
+        !(momentsAtDensity.minCoeff() >= std::numeric_limits<double>::min())) {
+      reportError(options.mesh + ": --density " + io::formatDouble(density) +
+                  ": mass or moments of inertia beyond double precision at this size and density");
+      return kExitBadInput;
+    }
     out["volume"] = unit.volume;
     out["centroid"] = io::vectorJson(unit.centroid);
     out["density"] = density;

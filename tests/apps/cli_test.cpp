@@ -256,6 +256,25 @@ TEST_F(Cli, MeshHeadersDeclaringMoreThanTheFileHoldsExitTwo) {
   EXPECT_FALSE(fs::exists(out / "summary.json"));
 }
 
+// A scale that puts the mesh's mass properties beyond double precision is bad input, exit 2
+// with one line that says so, never an answer with null (NaN) moments; one just inside the
+// range gives finite numbers only.
+TEST_F(Cli, ImportAtExtremeScalesIsExactOrRefused) {
+  const std::string mesh = quote(kSource / "meshes/submunition-coarse.stl");
+  for (const char* scale : {"1e-100", "1e-61", "1e70", "1e100"}) {
+    const Outcome r = scatter("import " + mesh + " --scale " + scale + " --density 1000");
+    EXPECT_EQ(r.status, 2) << scale << ": " << r.err;
+    expectOneLine(r);
+    EXPECT_NE(r.err.find("scale it nearer to metres"), std::string::npos) << r.err;
+  }
+  for (const char* scale : {"1e-50", "1e50"}) {
+    const Outcome r = scatter("import " + mesh + " --scale " + scale + " --density 1000");
+    ASSERT_EQ(r.status, 0) << scale << ": " << r.err;
+    EXPECT_EQ(r.out.find("null"), std::string::npos) << scale;
+    EXPECT_GT(Json::parse(r.out)["principal_moments"][0].get<double>(), 0.0) << scale;
+  }
+}
+
 // docs/interface.md, `scatter import`: every contract key, and mass = density * volume with
 // the inertia scaling with density and with scale^5.
 TEST_F(Cli, ImportDescribesTheMeshAsABody) {

@@ -109,6 +109,25 @@ TEST(MinimalEnclosingSphere, RandomSetsMatchBruteForce) {
   }
 }
 
+// The same sets at 1e-100 and 1e100 times their size give the same ball scaled (the support
+// solve is done in units of the support's extent; in metres its degeneracy test overflowed or
+// underflowed there, every support looked degenerate, and the search did not end).
+TEST(MinimalEnclosingSphere, ScaledSetsGiveTheScaledBall) {
+  testing::Random rng(7202);
+  for (int trial = 0; trial < 40; ++trial) {
+    std::vector<Vec3> points;
+    for (int i = 0; i < 200; ++i) points.push_back(rng.inBox(1.0));
+    const Ball3 unit = minimalEnclosingSphere(points);
+    for (double scale : {1e-100, 1e-30, 1e30, 1e100}) {
+      std::vector<Vec3> scaled;
+      for (const Vec3& p : points) scaled.push_back(scale * p);
+      const Ball3 b = minimalEnclosingSphere(scaled);
+      EXPECT_NEAR(b.radius / scale, unit.radius, 1e-12 * unit.radius) << scale;
+      EXPECT_LE((b.center / scale - unit.center).norm(), 1e-9 * unit.radius) << scale;
+    }
+  }
+}
+
 TEST(MinimalEnclosingSphere, PointsOnASphereMatchBruteForce) {
   // Many points on the boundary at once: the case where the support choice is most delicate.
   testing::Random rng(7202);

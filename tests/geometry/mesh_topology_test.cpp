@@ -130,8 +130,9 @@ TEST(DropDegenerateTriangles, DropsRepeatedIndicesAndZeroAreaKeepsSlivers) {
 }
 
 TEST(DropDegenerateTriangles, ScaleInvariant) {
-  // The test is relative to the longest edge: the same shapes at 1e-9 m and 1e9 m.
-  for (double scale : {1e-9, 1.0, 1e9}) {
+  // The test is relative to the longest edge: the same shapes at 1e-9 m and 1e9 m, and at
+  // 1e-150 m and 1e150 m, where |cross|^2 in metres would underflow or overflow.
+  for (double scale : {1e-150, 1e-100, 1e-9, 1.0, 1e9, 1e100, 1e150}) {
     TriangleMesh m;
     m.vertices = {Vec3(0, 0, 0) * scale, Vec3(1, 0, 0) * scale, Vec3(2, 0, 0) * scale,
                   Vec3(1, 1e-6, 0) * scale};

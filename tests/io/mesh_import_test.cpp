@@ -17,10 +17,12 @@
 #include <iterator>
 #include <limits>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "tests/geometry/test_meshes.h"
+#include "core/mesh_body.h"
 #include "geometry/mesh_topology.h"
 #include "io/mesh_import.h"
 #include "io/scene.h"
@@ -277,6 +279,40 @@ TEST_F(MeshImport, HeadersDeclaringMoreThanTheFileHoldsAreRefusedBeforeAssimp) {
       EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "one line";
     }
   }
+}
+
+// Scale across double precision's range: inside 1e-60 to 1e60 m the mesh imports and its
+// volume is the unit one times scale^3 (and its bounding sphere scales with it); outside, or
+// where the inertia (size^5) would underflow or overflow, it is an InputError or
+// makeMeshBody's std::invalid_argument naming the reason, never NaN, zero or infinite moments.
+TEST_F(MeshImport, ExtremeScalesImportExactlyOrAreRefused) {
+  const fs::path file = fs::path(SCATTER_SOURCE_DIR) / "meshes/submunition-coarse.stl";
+  const MeshBody unit = makeMeshBody(importMesh(file, 1.0).mesh);
+  int imported = 0, refused = 0;
+  for (double scale : {1e-200, 1e-100, 1e-61, 1e-50, 1e-20, 1e-3, 1e3, 1e20, 1e50, 1e59, 1e61,
+                       1e100, 1e200}) {
+    try {
+      const MeshBody body = makeMeshBody(importMesh(file, scale).mesh);
+      ++imported;
+      EXPECT_NEAR(body.unitDensity.volume / (scale * scale * scale), unit.unitDensity.volume,
+                  1e-12 * unit.unitDensity.volume)
+          << scale;
+      EXPECT_TRUE(body.unitDensity.inertiaAboutCentroid.allFinite()) << scale;
+      EXPECT_GE(body.principal.moments.minCoeff(), std::numeric_limits<double>::min()) << scale;
+      EXPECT_NEAR(body.shape->boundingSphere.radius / scale, unit.shape->boundingSphere.radius,
+                  1e-12 * unit.shape->boundingSphere.radius)
+          << scale;
+    } catch (const InputError& e) {
+      ++refused;
+      EXPECT_NE(e.problem().find("scale it nearer to metres"), std::string::npos) << e.problem();
+    } catch (const std::invalid_argument& e) {
+      ++refused;
+      EXPECT_NE(std::string(e.what()).find("scale it nearer to metres"), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_EQ(imported, 7);  // 1e-50 to 1e50, and 1e59 (3e58 m across: inertia about 1e293)
+  EXPECT_EQ(refused, 6);
 }
 
 TEST_F(MeshImport, TwoObjectsInOneObjKeepTheirOffsets) {
