@@ -267,6 +267,13 @@ TEST_F(Cli, ImportAtExtremeScalesIsExactOrRefused) {
     expectOneLine(r);
     EXPECT_NE(r.err.find("scale it nearer to metres"), std::string::npos) << r.err;
   }
+  // A density that takes the mass or the moments out of range at a size that is in it.
+  for (const char* args : {" --scale 100 --density 1e308", " --scale 1e-3 --density 1e-300"}) {
+    const Outcome r = scatter("import " + mesh + args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    expectOneLine(r);
+    EXPECT_NE(r.err.find("beyond double precision"), std::string::npos) << r.err;
+  }
   for (const char* scale : {"1e-50", "1e50"}) {
     const Outcome r = scatter("import " + mesh + " --scale " + scale + " --density 1000");
     ASSERT_EQ(r.status, 0) << scale << ": " << r.err;
