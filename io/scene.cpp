@@ -11,6 +11,7 @@
 #include "geometry/canal_surface.h"
 #include "geometry/revolution_profile.h"
 #include "geometry/sphere_chain.h"
+#include "core/host_integrator.h"
 #include "core/mesh_body.h"
 #include "io/mesh_import.h"
 #include "io/number_format.h"
@@ -826,14 +827,37 @@ Scene parseScene(const std::string& text, const std::filesystem::path& file) {
   if (bodies.empty()) in.fail("bodies", "is empty (a scene needs at least one body)");
   std::map<std::string, std::size_t> seen;
   ShapeCache cache;
+  // Finite inputs can still overflow the totals the outputs report (a speed of 1e300 m/s has
+  // an infinite kinetic energy), which would then be written as null: each body's, and their
+  // sums, must be finite at t = 0.
+  double energy = 0.0;
+  Vec3 linearMomentum = Vec3::Zero(), angularMomentum = Vec3::Zero();
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     const std::string path = element("bodies", i);
     SceneBody body = readBody(in, bodies[i], path, cache, scene.tolerance);
     if (const auto [it, inserted] = seen.emplace(body.name, i); !inserted)
       in.fail(field(path, "name"),
               "duplicate body name (also bodies[" + std::to_string(it->second) + "])");
+    const BodyState& s = body.initial;
+    const double bodyEnergy = kineticEnergy(s, body.mass) -
+                              body.mass.mass * scene.gravity.dot(s.positionInertial);
+    const Vec3 bodyMomentum = body.mass.mass * s.velocityInertial;
+    const Vec3 bodyAngularMomentum = angularMomentumAboutOrigin(s, body.mass);
+    if (!std::isfinite(bodyEnergy) || !bodyMomentum.allFinite() ||
+        !bodyAngularMomentum.allFinite())
+      in.fail(path, "its energy, momentum or angular momentum is beyond double precision "
+                    "(largest velocity component " +
+                        formatDouble(s.velocityInertial.cwiseAbs().maxCoeff()) +
+                        " m/s, largest position component " +
+                        formatDouble(s.positionInertial.cwiseAbs().maxCoeff()) + " m)");
+    energy += bodyEnergy;
+    linearMomentum += bodyMomentum;
+    angularMomentum += bodyAngularMomentum;
     scene.bodies.push_back(std::move(body));
   }
+  in.setBody("");
+  if (!std::isfinite(energy) || !linearMomentum.allFinite() || !angularMomentum.allFinite())
+    in.fail("bodies", "their total energy, momentum or angular momentum is beyond double precision");
   return scene;
 }
 

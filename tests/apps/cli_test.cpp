@@ -330,10 +330,12 @@ TEST_F(Cli, ImportOfAnOpenMeshSaysSo) {
 }
 
 TEST_F(Cli, FailureInFlightExitsOneNamingBodyAndTime) {
-  // An asymmetric body spinning at 1e200 rad/s: Euler's equations overflow in the first step.
+  // An asymmetric body spinning at 1e150 rad/s: Euler's equations overflow in the first step.
+  // (Its energy, about 1e295 J, is finite at t = 0, so the scene reads; at 1e200 rad/s it is
+  // not, and the scene is refused as bad input.)
   Json scene = scatter::testing::baseScene();
   scene["bodies"][2]["inertia"] = {1e-5, 2e-5, 2.5e-5};
-  scene["bodies"][2]["angular_velocity"] = {1e200, 1e200, 1e200};
+  scene["bodies"][2]["angular_velocity"] = {1e150, 1e150, 1e150};
   const fs::path out = dir_ / "out";
   const Outcome r = simulate(write("spin.json", scene.dump()), out);
   EXPECT_EQ(r.status, 1) << r.err;

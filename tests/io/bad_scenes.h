@@ -423,6 +423,30 @@ inline std::vector<BadScene> badScenes() {
                                       {"tolerance", 5e-4}};
       },
       "bodies[0].geometry.tolerance", "a");
+
+  // Finite inputs whose totals at t = 0 are not: a body's kinetic energy, a spin's, a
+  // potential energy far from the origin, and two bodies whose angular momenta about the
+  // origin (1.44e308 each) are finite but not their sum.
+  add(
+      "kinetic_energy_overflows", [](Json& s) { s["bodies"][1]["velocity"] = {1e300, 0, 0}; },
+      "bodies[1]", "b");
+  add(
+      "spin_energy_overflows",
+      [](Json& s) { s["bodies"][2]["angular_velocity"] = {1e200, 1e200, 1e200}; }, "bodies[2]",
+      "c");
+  add(
+      "potential_energy_overflows",
+      [](Json& s) { s["bodies"][0]["position"] = {0, 0, 1e308}; }, "bodies[0]", "a");
+  add(
+      "total_angular_momentum_overflows",
+      [](Json& s) {
+        s["bodies"][0]["position"] = {1.2e154, 0, 0};
+        s["bodies"][0]["velocity"] = {0, 1.2e154, 0};
+        s["bodies"][2]["mass"] = 1.0;
+        s["bodies"][2]["position"] = {-1.2e154, 0, 0};
+        s["bodies"][2]["velocity"] = {0, -1.2e154, 0};
+      },
+      "bodies: their total");
   return out;
 }
 
