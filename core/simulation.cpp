@@ -15,14 +15,22 @@ SystemTotals systemTotals(const CollisionService& service, std::span<const BodyS
                           const Vec3& gravity) {
   SystemTotals t;
   for (int i = 0; i < service.bodyCount(); ++i) {
-    const MassProperties& m = service.massProperties(i);
-    const double kinetic = kineticEnergy(states[i], m);
-    t.kineticEnergy += kinetic;
-    t.energy += kinetic - m.mass * gravity.dot(states[i].positionInertial);
-    t.linearMomentum += m.mass * states[i].velocityInertial;
-    t.angularMomentum += angularMomentumAboutOrigin(states[i], m);
+    const SystemTotals b = bodyTotals(states[i], service.massProperties(i), gravity);
+    t.kineticEnergy += b.kineticEnergy;
+    t.energy += b.energy;
+    t.linearMomentum += b.linearMomentum;
+    t.angularMomentum += b.angularMomentum;
   }
   return t;
+}
+
+SystemTotals bodyTotals(const BodyState& state, const MassProperties& mass, const Vec3& gravity) {
+  SystemTotals b;
+  b.kineticEnergy = kineticEnergy(state, mass);
+  b.energy = b.kineticEnergy - mass.mass * gravity.dot(state.positionInertial);
+  b.linearMomentum = mass.mass * state.velocityInertial;
+  b.angularMomentum = angularMomentumAboutOrigin(state, mass);
+  return b;
 }
 
 std::int64_t stepCount(double duration, double timeStep) {

@@ -72,6 +72,8 @@ struct SystemTotals {
 
 SystemTotals systemTotals(const CollisionService& service, std::span<const BodyState> states,
                           const Vec3& gravity);
+// One body's share of the totals (systemTotals sums these in body order).
+SystemTotals bodyTotals(const BodyState& state, const MassProperties& mass, const Vec3& gravity);
 
 struct SimulationResult {
   std::vector<BodyState> finalStates;

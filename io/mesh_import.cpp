@@ -115,13 +115,16 @@ ImportedMesh importMesh(const std::filesystem::path& file, double scale, const s
   out.joinedVertices = static_cast<int>(collector.vertexCount - joiner.vertices().size());
   out.mesh.vertices = joiner.takeVertices();
   if (out.mesh.triangles.empty()) throw fail("has no triangles");
+  // The bounding box, for the size range here and the zero-volume test below (dropping
+  // triangles keeps every vertex).
+  Vec3 lo = out.mesh.vertices.front(), hi = lo;
+  for (const Vec3& v : out.mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const Vec3 box = hi - lo;
   {
     // Volume, moments and inertia grow as size^3 to size^5: beyond 1e+-60 m (1e+-300 for the
     // inertia) double precision cannot hold them, and every later check would fail for that
     // reason under another name ("zero volume", "degenerate").
-    Vec3 lo = out.mesh.vertices.front(), hi = lo;
-    for (const Vec3& v : out.mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-    const double size = (hi - lo).maxCoeff();
+    const double size = box.maxCoeff();
     if (!(size >= kMinImportSize && size <= kMaxImportSize))
       throw fail("is " + formatDouble(size) + " m across after scale " + formatDouble(scale) +
                  ", outside the " + formatDouble(kMinImportSize) + " to " +
@@ -147,9 +150,6 @@ ImportedMesh importMesh(const std::filesystem::path& file, double scale, const s
     return out;
   }
   // Zero volume, relative to the bounding box: a flat or collapsed closed surface.
-  Vec3 lo = out.mesh.vertices.front(), hi = lo;
-  for (const Vec3& v : out.mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-  const Vec3 box = hi - lo;
   if (!(std::abs(out.signedVolume) > 1e-12 * box.prod()) || !(box.prod() > 0.0))
     throw fail("encloses zero volume");
   if (out.signedVolume < 0.0) {

@@ -11,8 +11,8 @@
 #include "geometry/canal_surface.h"
 #include "geometry/revolution_profile.h"
 #include "geometry/sphere_chain.h"
-#include "core/host_integrator.h"
 #include "core/mesh_body.h"
+#include "core/simulation.h"
 #include "io/mesh_import.h"
 #include "io/number_format.h"
 
@@ -839,20 +839,17 @@ Scene parseScene(const std::string& text, const std::filesystem::path& file) {
       in.fail(field(path, "name"),
               "duplicate body name (also bodies[" + std::to_string(it->second) + "])");
     const BodyState& s = body.initial;
-    const double bodyEnergy = kineticEnergy(s, body.mass) -
-                              body.mass.mass * scene.gravity.dot(s.positionInertial);
-    const Vec3 bodyMomentum = body.mass.mass * s.velocityInertial;
-    const Vec3 bodyAngularMomentum = angularMomentumAboutOrigin(s, body.mass);
-    if (!std::isfinite(bodyEnergy) || !bodyMomentum.allFinite() ||
-        !bodyAngularMomentum.allFinite())
+    const SystemTotals share = bodyTotals(s, body.mass, scene.gravity);
+    if (!std::isfinite(share.energy) || !share.linearMomentum.allFinite() ||
+        !share.angularMomentum.allFinite())
       in.fail(path, "its energy, momentum or angular momentum is beyond double precision "
                     "(largest velocity component " +
                         formatDouble(s.velocityInertial.cwiseAbs().maxCoeff()) +
                         " m/s, largest position component " +
                         formatDouble(s.positionInertial.cwiseAbs().maxCoeff()) + " m)");
-    energy += bodyEnergy;
-    linearMomentum += bodyMomentum;
-    angularMomentum += bodyAngularMomentum;
+    energy += share.energy;
+    linearMomentum += share.linearMomentum;
+    angularMomentum += share.angularMomentum;
     scene.bodies.push_back(std::move(body));
   }
   in.setBody("");
