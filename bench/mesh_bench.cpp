@@ -38,8 +38,11 @@
 
 #include "bench/bench_util.h"
 #include "bench/poses.h"
+#include "core/broadphase.h"
 #include "core/collision_service.h"
 #include "core/mesh_body.h"
+#include "core/orientation_block.h"
+#include "core/placement.h"
 #include "geometry/fcl_geometry.h"
 #include "geometry/orientation_test.h"
 #include "geometry/prefilter_batch.h"
@@ -880,10 +883,13 @@ BENCHMARK(BM_Paired_ServiceOverhead)->ArgName("mix")->Arg(-1)->Arg(1)->MinTime(0
 
 // 3. The prefilters on every overlapping-sphere pair (placements made once per body, as the
 // service does) against the FCL queries on the pairs they reject. The prefilter batch is run
-// 16 times per timing so that the clock's own cost stays out of it. Five paths: both tests one
-// pair at a time (what the service runs); both in their batch forms over the same placements
-// in structure-of-arrays form (relativeDistanceTestBatch, orientationTestBatch); the FCL
-// queries; the orientation batch alone; both stages in one batch (prefilterBatch).
+// 16 times per timing so that the clock's own cost stays out of it. Eight paths: both tests one
+// pair at a time (what the service runs for chains and canals, OrientationTestForm::kOnePair);
+// both in their batch forms over the same placements in structure-of-arrays form
+// (relativeDistanceTestBatch, orientationTestBatch); the FCL queries; the orientation batch
+// alone; both stages in one batch (prefilterBatch); then both as the service runs them in a
+// scene with meshes (OrientationTestForm::kBatch), its pass 1 without the test, and both as
+// the service runs them one pair at a time (kOnePair).
 void BM_Paired_PrefilterWorth(benchmark::State& state) {
   const OverlapBatch& batch = overlapBatch(0);
   const Shape& shape = *fineBody().shape;
@@ -941,11 +947,68 @@ void BM_Paired_PrefilterWorth(benchmark::State& state) {
       return;
     }
   }
+  // The service's own forms: pass 1's relative distance test, branch-free over the inertial
+  // bounding spheres (formed once per body, as the service does), keeping the pairs past it in
+  // order; then pass 2's orientation tests, over the OrientationBlocks its placements fill
+  // (OrientationTestForm::kBatch, for scenes with meshes), or one pair at a time on the
+  // placed cylinders (kOnePair). The blocks are filled beforehand, from the bodies' states:
+  // filling them is placing the bodies, which a pair pays with or without the prefilters (the
+  // FCL query reads the same attitudes), and timed with it would bury the tests' few ns in
+  // the placements' 30. Pass 1 keeping every pair is timed too: what it costs without the test.
+  const auto pairStates = statesOf(batch.pairs);
+  std::vector<int> near(placed.size());
+  std::vector<InertialSphere> spheres;  // bodies 2k and 2k + 1 are pair k, as the service holds them
+  for (const auto& pl : placed)
+    for (const Placed& body : pl) spheres.push_back({body.center, r});
+  const auto passOne = [&](bool distanceTest) {
+    std::size_t nearCount = 0;
+    for (int i = 0; i < count; ++i) {
+      const InertialSphere &a = spheres[2 * i], &b = spheres[2 * i + 1];
+      near[nearCount] = i;
+      nearCount += boxesOverlap(a.center, a.radius, b.center, b.radius) &
+                   (!distanceTest || relativeDistanceTest(a.center, a.radius, b.center, b.radius));
+    }
+    return nearCount;
+  };
+  std::vector<OrientationBlock<kOrientationBatchPairs>> blocks;
+  for (std::size_t c = 0; c < placed.size(); ++c) {
+    if (c % kOrientationBatchPairs == 0) blocks.emplace_back().count = 0;
+    blocks.back().add(shape, pairStates[c][0], shape, pairStates[c][1]);
+  }
+  const auto serviceBatchForm = [&] {
+    const std::size_t nearCount = passOne(true);
+    std::size_t passed = 0;
+    // Every pair passes [1]-[2] here (the batch's spheres overlap), so the blocks are those
+    // pass 2 would fill from the near pairs.
+    if (nearCount != placed.size()) return passed;
+    for (auto& block : blocks) {
+      block.test();
+      for (int m = 0; m < block.count; ++m) passed += block.oriented[m];
+    }
+    return passed;
+  };
+  const auto serviceOnePairForm = [&] {
+    const std::size_t nearCount = passOne(true);
+    std::size_t passed = 0;
+    for (std::size_t c = 0; c < nearCount; ++c) {
+      const auto& pl = placed[near[c]];
+      passed += orientationTest(pl[0].cylinder, pl[1].cylinder);
+    }
+    return passed;
+  };
+  std::size_t onePairPassed = 0;
+  for (const auto& pl : placed)
+    onePairPassed += relativeDistanceTest(pl[0].center, r, pl[1].center, r) &&
+                     orientationTest(pl[0].cylinder, pl[1].cylinder);
+  if (serviceBatchForm() != onePairPassed || serviceOnePairForm() != onePairPassed) {
+    state.SkipWithError("the service's forms and the one-pair tests disagree");
+    return;
+  }
   const auto saved = transformsOf(batch.saved);
   const fcl::CollisionGeometryd* model = fineBvh(BvhKind::kObbRss).get();
   constexpr int kPrefilterRepeats = 16;
-  std::array<double, 5> seconds{};
-  runPaired<5>(state,
+  std::array<double, 8> seconds{};
+  runPaired<8>(state,
                {[&] {
                   std::size_t passed = 0;
                   for (int rep = 0; rep < kPrefilterRepeats; ++rep) {
@@ -987,6 +1050,30 @@ void BM_Paired_PrefilterWorth(benchmark::State& state) {
                     benchmark::ClobberMemory();
                   }
                   return passed;
+                },
+                [&] {
+                  std::size_t passed = 0;
+                  for (int rep = 0; rep < kPrefilterRepeats; ++rep) {
+                    passed += serviceBatchForm();
+                    benchmark::ClobberMemory();
+                  }
+                  return passed;
+                },
+                [&] {
+                  std::size_t kept = 0;
+                  for (int rep = 0; rep < kPrefilterRepeats; ++rep) {
+                    kept += passOne(false);
+                    benchmark::ClobberMemory();
+                  }
+                  return kept;
+                },
+                [&] {
+                  std::size_t passed = 0;
+                  for (int rep = 0; rep < kPrefilterRepeats; ++rep) {
+                    passed += serviceOnePairForm();
+                    benchmark::ClobberMemory();
+                  }
+                  return passed;
                 }},
                seconds);
   const double tested =
@@ -1010,8 +1097,85 @@ void BM_Paired_PrefilterWorth(benchmark::State& state) {
   state.counters["fused_ns"] = 1e9 * fusedPerPair;
   state.counters["fused_over_query"] = fusedPerPair / queryPerPair;
   state.counters["fused_cost_over_saving"] = fusedPerPair / (queryPerPair * savedShare);
+  // The service's forms less its pass 1 without [1]-[2]: for a scene with meshes
+  // (OrientationTestForm::kAuto gives kBatch), and for one of chains.
+  const double passOnePerPair = seconds[6] / tested;
+  const double serviceBatchPerPair = seconds[5] / tested - passOnePerPair;
+  const double serviceOnePairPerPair = seconds[7] / tested - passOnePerPair;
+  state.counters["pass_one_box_only_ns"] = 1e9 * passOnePerPair;
+  state.counters["service_batch_ns"] = 1e9 * serviceBatchPerPair;
+  state.counters["service_batch_over_query"] = serviceBatchPerPair / queryPerPair;
+  state.counters["service_batch_cost_over_saving"] =
+      serviceBatchPerPair / (queryPerPair * savedShare);
+  state.counters["service_one_pair_ns"] = 1e9 * serviceOnePairPerPair;
+  state.counters["service_one_pair_over_query"] = serviceOnePairPerPair / queryPerPair;
 }
 BENCHMARK(BM_Paired_PrefilterWorth)->MinTime(0.5);
+
+// 3. The service itself on the batch's pairs that do not touch, laid out as one scene of
+// isolated pairs (pair k moved to a 10 m grid point, so each body's only candidate is its
+// partner): findContacts with the orientation test one pair at a time against in batches
+// (OrientationTestForm). Both must find the same contacts (none) and counts. Both pay the same
+// bounding spheres, grid, placements and FCL queries (of the pairs the test passes), so the
+// difference per pair is what the batch form saves in the service. (Touching pairs would add
+// FCL's contact queries, tens of microseconds each, to both.)
+void BM_Paired_ServiceOrientationForms(benchmark::State& state) {
+  const OverlapBatch& batch = overlapBatch(0);
+  std::vector<MeshPair> apart;
+  for (std::size_t k = 0; k < batch.pairs.size(); ++k)
+    if (!batch.touches[k]) apart.push_back(batch.pairs[k]);
+  std::vector<BodyState> states;
+  for (std::size_t k = 0; k < apart.size(); ++k) {
+    const MeshPair& p = apart[k];
+    const Vec3 offset(10.0 * static_cast<double>(k % 64), 10.0 * static_cast<double>(k / 64), 0.0);
+    for (const MeshPose* pose : {&p.a, &p.b}) {
+      BodyState b;
+      b.positionInertial = pose->position + offset;
+      b.orientation = pose->orientation;
+      states.push_back(b);
+    }
+  }
+  std::array<std::unique_ptr<CollisionService>, 2> services;
+  for (int form = 0; form < 2; ++form) {
+    CollisionSettings settings;
+    settings.orientationTestForm =
+        form == 0 ? OrientationTestForm::kOnePair : OrientationTestForm::kBatch;
+    services[form] = std::make_unique<CollisionService>(settings);
+    services[form]->reserveBodies(static_cast<int>(states.size()));
+    for (std::size_t i = 0; i < states.size(); ++i)
+      services[form]->addBody(fineBody().shape, fineMass());
+  }
+  std::array<std::vector<Contact>, 2> contacts;
+  std::array<HierarchyCounters, 2> counters;
+  for (int form = 0; form < 2; ++form)
+    services[form]->findContacts(states, contacts[form], &counters[form]);
+  if (contacts[0].size() != contacts[1].size() ||
+      counters[0].orientation.pairsPassed != counters[1].orientation.pairsPassed ||
+      counters[0].orientation.pairsIn != apart.size()) {
+    state.SkipWithError("the two forms differ, or a pair was not tested");
+    return;
+  }
+  std::array<double, 2> seconds{};
+  runPaired<2>(state,
+               {[&] {
+                  services[0]->findContacts(states, contacts[0]);
+                  return contacts[0].size();
+                },
+                [&] {
+                  services[1]->findContacts(states, contacts[1]);
+                  return contacts[1].size();
+                }},
+               seconds);
+  const double pairs = static_cast<double>(state.iterations()) * static_cast<double>(apart.size());
+  state.counters["one_pair_ns"] = 1e9 * seconds[0] / pairs;
+  state.counters["batch_ns"] = 1e9 * seconds[1] / pairs;
+  state.counters["saved_ns"] = 1e9 * (seconds[0] - seconds[1]) / pairs;
+  state.counters["batch_over_one_pair"] = seconds[1] / seconds[0];
+  state.counters["pairs"] = static_cast<double>(apart.size());
+  state.counters["oriented_share"] = static_cast<double>(counters[0].orientation.pairsPassed) /
+                                     static_cast<double>(apart.size());
+}
+BENCHMARK(BM_Paired_ServiceOrientationForms)->MinTime(0.5);
 
 // 1. The OBBRSS build with FCL's fitter against the fused one (geometry/fcl_geometry.cpp),
 // on the fine mesh (mesh:0, 24,576 triangles) and on the 100,000-triangle STL (mesh:1).

@@ -13,6 +13,7 @@
 #include "core/broadphase.h"
 #include "core/element_test.h"
 #include "core/impulse.h"
+#include "core/orientation_block.h"
 #include "core/pair_list.h"
 #include "core/placement.h"
 #include "core/thread_pool.h"
@@ -28,6 +29,19 @@ constexpr int kSphereBlock = 8192;
 
 constexpr int kAllPairsRows = 64;
 constexpr std::size_t kPrefetchAhead = 8;  // candidate pairs
+
+// Pass 2's per-pair steps are lambdas shared by its two loops (OrientationTestForm). Left to
+// the compiler, the one-pair loop of 72,200 chains ran 10% slower (its steps called, not
+// inlined); with every step inlined, keepContact's four copies pushed std::vector's
+// emplace_back out of line and 72,200 spheres ran 4% slower. So: the steps inlined, keepContact
+// once, and the block loop in a function of its own.
+#if defined(__GNUC__)
+#define SCATTER_INLINE_LAMBDA __attribute__((always_inline))
+#define SCATTER_NOINLINE_LAMBDA __attribute__((noinline))
+#else
+#define SCATTER_INLINE_LAMBDA
+#define SCATTER_NOINLINE_LAMBDA
+#endif
 
 // Every cache line of an object: a byte every 64 from its first, and its last, so whatever its
 // alignment (a state's 112 bytes span two or three lines, and the resolution reads its last
@@ -397,6 +411,7 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
   const bool direct = pool == nullptr;
   if (direct) contacts.reserve(s.lastContactCount + s.lastContactCount / 8);
   const bool spheresOnly = centredSpheresOnly();
+  const bool orientationInBatches = on.orientationTest && orientationTestInBatches();
   parallel(chunkCount, [&](int k) {
     Scratch::Chunk& chunk = s.chunks[k];
     chunk.contacts.clear();
@@ -410,66 +425,35 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
     chunk.limitReached = false;
     HierarchyCounters& counters = chunk.counters;
     const std::span<const BodyPair> near = chunk.near;
-    for (std::size_t c = 0; c < near.size(); ++c) {
-      // bodyA runs in order, bodyB is anywhere in memory: the states of a pair a few ahead
-      // are fetched while this one is tested (a cache miss each otherwise).
-      if (c + kPrefetchAhead < near.size()) {
-        const auto [pi, pj] = near[c + kPrefetchAhead];
-        prefetchState<0>(states[pi]);
-        prefetchState<0>(states[pj]);
-        if (!oneType) __builtin_prefetch(&typeOf_[pj]);
-        if (withLevers) __builtin_prefetch(&nearCount[pj]);
-      }
-      const auto [i, j] = near[c];
-      const BodyType typeA = typeOf(i), typeB = typeOf(j);
-      const Shape& shapeA = *shapes_[typeA.shape];
-      const Shape& shapeB = *shapes_[typeB.shape];
-      std::optional<ElementContact> element;
-      Vec3 fromB;
-      Mat3 dcmA, dcmB;  // b [24] of each body, for the lever (two centred spheres need none)
-      const bool bothCentredSpheres = shapeA.isCentredSphere && shapeB.isCentredSphere;
-      if (bothCentredSpheres) {
-        // Two spheres centred on their c.g.s: the orientation test has nothing to add, and
-        // neither the element test [8]-[11] (one sphere at x = 0 on any axis) nor the lever
-        // (q = 0, centredSpheresLever) reads an attitude, so this runs on the positions alone,
-        // without forming the placements.
-        ++counters.element.pairsIn;
-        element =
-            singleSpheresContact({&shapeA.chain, states[i].positionInertial, Vec3::UnitX()},
-                                 {&shapeB.chain, states[j].positionInertial, Vec3::UnitX()});
-        if (!element) continue;
-        fromB = element->pointFromB;
-      } else {
-        Placement a = placeForPrefilters(shapeA, states[i]);
-        Placement b = placeForPrefilters(shapeB, states[j]);
-        if (on.orientationTest) {
-          ++counters.orientation.pairsIn;
-          if (!orientationTest(a.cylinder, b.cylinder)) continue;
-          ++counters.orientation.pairsPassed;
-        }
-        completePlacement(a, shapeA, states[i]);
-        completePlacement(b, shapeB, states[j]);
-        ++counters.element.pairsIn;
-        element = elementTest(shapeA, a, states[i], shapeB, b, states[j]);
-        if (!element) continue;
-        // Arms [24] from B's placement: exact differences of nearby positions, never of the
-        // far-from-origin point (see Contact::armA).
-        fromB = element->pointFromB + (b.elementOrigin - states[j].positionInertial);
-        dcmA = a.rotation.transpose();
-        dcmB = b.rotation.transpose();
-      }
+    // bodyA runs in order, bodyB is anywhere in memory: the states of a pair a few ahead are
+    // fetched while this one is tested (a cache miss each otherwise).
+    const auto prefetchPair = [&](std::size_t c) SCATTER_INLINE_LAMBDA {
+      if (c >= near.size()) return;
+      const auto [pi, pj] = near[c];
+      prefetchState<0>(states[pi]);
+      prefetchState<0>(states[pj]);
+      if (!oneType) __builtin_prefetch(&typeOf_[pj]);
+      if (withLevers) __builtin_prefetch(&nearCount[pj]);
+    };
+    // A contact the element test found, with its placements (none for two centred spheres):
+    // kept, and in collide() its lever formed and, if isolated, resolved on the spot.
+    const auto keepContact = [&](int i, int j, BodyType typeA, BodyType typeB,
+                                 const ElementContact& element, const Vec3& fromB,
+                                 const Placement* a, const Placement* b) SCATTER_NOINLINE_LAMBDA {
       ++counters.element.pairsPassed;
       const Vec3 bToA = states[j].positionInertial - states[i].positionInertial;
       const Contact& contact = found.emplace_back(
-          Contact{i, j, element->point, element->normal, element->depth, element->touchingPairs,
+          Contact{i, j, element.point, element.normal, element.depth, element.touchingPairs,
                   fromB + bToA, fromB});
-      if (!withLevers) continue;
+      if (!withLevers) return;
+      // b [24] of each body is its rotation's transpose.
       const ContactLever lever =
-          bothCentredSpheres
+          a == nullptr
               ? centredSpheresLever(masses_[typeA.mass], contact.armA, masses_[typeB.mass],
                                     contact.armB)
-              : contactLever(masses_[typeA.mass], dcmA, contact.armA, masses_[typeB.mass], dcmB,
-                             contact.armB, contact.normalInertial);
+              : contactLever(masses_[typeA.mass], a->rotation.transpose(), contact.armA,
+                             masses_[typeB.mass], b->rotation.transpose(), contact.armB,
+                             contact.normalInertial);
       const int index = static_cast<int>(found.size() - chunkBegin) - 1;  // within the chunk
       if (nearCount[i] != 1 || nearCount[j] != 1) {
         chunk.clustered.push_back({index, {i, j}});
@@ -477,7 +461,7 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
           chunk.sphereLevers.push_back(withNormal(lever, contact.normalInertial));
         else
           chunk.levers.push_back(lever);
-        continue;
+        return;
       }
       int sweep = 0;
       for (; sweep < maxSweeps; ++sweep) {
@@ -490,7 +474,97 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
       // with an impulse in the last: the bound is reached.
       chunk.sweeps = std::max(chunk.sweeps, sweep == maxSweeps ? maxSweeps : sweep + 1);
       chunk.limitReached |= sweep == maxSweeps;
-    }
+    };
+    // Two spheres centred on their c.g.s: the orientation test has nothing to add, and neither
+    // the element test [8]-[11] (one sphere at x = 0 on any axis) nor the lever (q = 0,
+    // centredSpheresLever) reads an attitude, so this runs on the positions alone, without
+    // forming the placements.
+    const auto centredSpheresPair = [&](int i, int j, BodyType typeA, BodyType typeB,
+                                        const Shape& shapeA,
+                                        const Shape& shapeB) SCATTER_INLINE_LAMBDA {
+      ++counters.element.pairsIn;
+      const std::optional<ElementContact> element =
+          singleSpheresContact({&shapeA.chain, states[i].positionInertial, Vec3::UnitX()},
+                               {&shapeB.chain, states[j].positionInertial, Vec3::UnitX()});
+      if (element) keepContact(i, j, typeA, typeB, *element, element->pointFromB, nullptr, nullptr);
+    };
+    // A pair past the orientation test (or with it off): the element test on its placements.
+    const auto placedPair = [&](int i, int j, BodyType typeA, BodyType typeB, const Shape& shapeA,
+                                const Shape& shapeB, Placement& a,
+                                Placement& b) SCATTER_INLINE_LAMBDA {
+      completePlacement(a, shapeA, states[i]);
+      completePlacement(b, shapeB, states[j]);
+      ++counters.element.pairsIn;
+      const std::optional<ElementContact> element =
+          elementTest(shapeA, a, states[i], shapeB, b, states[j]);
+      if (!element) return;
+      // Arms [24] from B's placement: exact differences of nearby positions, never of the
+      // far-from-origin point (see Contact::armA).
+      keepContact(i, j, typeA, typeB, *element,
+                  element->pointFromB + (b.elementOrigin - states[j].positionInertial), &a, &b);
+    };
+    const auto onePairAtATime = [&]() SCATTER_INLINE_LAMBDA {
+      for (std::size_t c = 0; c < near.size(); ++c) {
+        prefetchPair(c + kPrefetchAhead);
+        const auto [i, j] = near[c];
+        const BodyType typeA = typeOf(i), typeB = typeOf(j);
+        const Shape& shapeA = *shapes_[typeA.shape];
+        const Shape& shapeB = *shapes_[typeB.shape];
+        if (shapeA.isCentredSphere && shapeB.isCentredSphere) {
+          centredSpheresPair(i, j, typeA, typeB, shapeA, shapeB);
+          continue;
+        }
+        Placement a = placeForPrefilters(shapeA, states[i]);
+        Placement b = placeForPrefilters(shapeB, states[j]);
+        if (on.orientationTest) {
+          ++counters.orientation.pairsIn;
+          if (!orientationTest(a.cylinder, b.cylinder)) continue;
+          ++counters.orientation.pairsPassed;
+        }
+        placedPair(i, j, typeA, typeB, shapeA, shapeB, a, b);
+      }
+    };
+    const auto inBlocks = [&]() SCATTER_NOINLINE_LAMBDA {
+      // Block by block: every pair of the block placed, their orientation tests in one batch
+      // (the one-pair test's verdicts, bit for bit), then the rest of each pair's stages in
+      // the pairs' order, so the contacts and counters are those of the loop above.
+      OrientationBlock<kOrientationBatchPairs> block;
+      for (std::size_t blockBegin = 0; blockBegin < near.size();
+           blockBegin += kOrientationBatchPairs) {
+        const std::size_t blockEnd = std::min(near.size(), blockBegin + kOrientationBatchPairs);
+        block.count = 0;
+        for (std::size_t c = blockBegin; c < blockEnd; ++c) {
+          prefetchPair(c + kPrefetchAhead);
+          const auto [i, j] = near[c];
+          const Shape& shapeA = *shapes_[typeOf(i).shape];
+          const Shape& shapeB = *shapes_[typeOf(j).shape];
+          if (shapeA.isCentredSphere && shapeB.isCentredSphere) continue;
+          block.add(shapeA, states[i], shapeB, states[j]);
+        }
+        block.test();
+        counters.orientation.pairsIn += static_cast<std::uint64_t>(block.count);
+        int m = 0;
+        for (std::size_t c = blockBegin; c < blockEnd; ++c) {
+          const auto [i, j] = near[c];
+          const BodyType typeA = typeOf(i), typeB = typeOf(j);
+          const Shape& shapeA = *shapes_[typeA.shape];
+          const Shape& shapeB = *shapes_[typeB.shape];
+          if (shapeA.isCentredSphere && shapeB.isCentredSphere) {
+            centredSpheresPair(i, j, typeA, typeB, shapeA, shapeB);
+            continue;
+          }
+          const int slot = m++;
+          if (block.oriented[slot] == 0) continue;
+          ++counters.orientation.pairsPassed;
+          Placement a = block.placementA(slot), b = block.placementB(slot);
+          placedPair(i, j, typeA, typeB, shapeA, shapeB, a, b);
+        }
+      }
+    };
+    if (orientationInBatches)
+      inBlocks();
+    else
+      onePairAtATime();
     chunk.contactCount = static_cast<int>(found.size() - chunkBegin);
   });
 
@@ -519,6 +593,20 @@ void CollisionService::joinChunkContacts(const Scratch& s, std::vector<Contact>&
 bool CollisionService::centredSpheresOnly() const {
   return std::all_of(types_.begin(), types_.end(),
                      [&](const BodyType& t) { return shapes_[t.shape]->isCentredSphere; });
+}
+
+bool CollisionService::orientationTestInBatches() const {
+  switch (settings_.orientationTestForm) {
+    case OrientationTestForm::kOnePair:
+      return false;
+    case OrientationTestForm::kBatch:
+      return true;
+    case OrientationTestForm::kAuto:
+      break;
+  }
+  return std::any_of(types_.begin(), types_.end(), [&](const BodyType& t) {
+    return shapes_[t.shape]->model == ElementModel::kMesh;
+  });
 }
 
 void CollisionService::requireOneStatePerBody(std::size_t stateCount) const {

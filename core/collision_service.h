@@ -33,6 +33,23 @@ struct HierarchySwitches {
   bool orientationTest = true;
 };
 
+// How pass 2 runs the orientation test [3]-[7]. Both forms give the same verdicts, bit for bit
+// (geometry/prefilter_batch.h), so the same contacts and counters; only the cost differs
+// (docs/performance.md, issue 3).
+enum class OrientationTestForm {
+  // kBatch where some body type is a mesh, else kOnePair. A mesh pair the test rejects saves
+  // an FCL query (about 180 ns for the bundled fine mesh), and the batch costs a third of the
+  // one-pair test. Where every element test is a chain's or a canal's (tens of ns), the
+  // block's bookkeeping cost more than the batch saved (72,200 chains: pass 2 2.2 -> 2.4 ms).
+  kAuto,
+  kOnePair,  // orientationTest, pair by pair
+  kBatch,    // orientationTestBatch over blocks of kOrientationBatchPairs near pairs, then the
+             // rest of each pair's stages
+};
+// Pairs per batch: their rotations and cylinders (8 kB, core/orientation_block.h) stay in L1
+// until the element tests read them.
+inline constexpr int kOrientationBatchPairs = 64;
+
 struct StageCount {
   std::uint64_t pairsIn = 0;
   std::uint64_t pairsPassed = 0;
@@ -73,6 +90,7 @@ struct CollisionSettings {
   // Larger: rebuilt less often, but more pairs to filter each step. 0: rebuilt every call.
   // The contacts are the same for any value (the candidates are), only the cost differs.
   double pairListSkin = 0.5;
+  OrientationTestForm orientationTestForm = OrientationTestForm::kAuto;
 };
 
 // Past this many clustered contacts (contacts of bodies in more than one near pair) a step
@@ -188,6 +206,8 @@ class CollisionService {
   // Every body type a centred sphere: the clustered contacts keep CentredSpheresLevers, their
   // normals inside, instead of ContactLevers.
   bool centredSpheresOnly() const;
+  // Whether pass 2 tests orientations in batches (settings_.orientationTestForm).
+  bool orientationTestInBatches() const;
   double medianBoundingRadius() const;
 
   CollisionSettings settings_;

@@ -8,8 +8,8 @@
 // any input, finite or not: each lane does the one-pair test's IEEE operations in the same
 // order (no FMA contraction in this build), so every intermediate is the same bits. Inputs in
 // structure-of-arrays form (the layout a broadphase or a host's own pair loop can hand over).
-// The collision service tests one pair at a time (docs/performance.md: its blocks of pairs
-// measured slower there).
+// The collision service's pass 2 runs orientationTestBatch over blocks of pairs in scenes
+// with meshes, and the one-pair test otherwise (core/collision_service.h, OrientationTestForm).
 #pragma once
 
 #include "geometry/bounding_volumes.h"
@@ -45,6 +45,31 @@ struct CylinderArrays {
   const double* axisZ;
   const double* halfLength;
   const double* radius;
+};
+
+// The cylinders of up to kCapacity bodies in structure-of-arrays form, set slot by slot as a
+// pair loop places its bodies: one block for the A sides of a block of pairs, one for the B
+// sides.
+template <int kCapacity>
+struct CylinderBlock {
+  alignas(32) double field[8][kCapacity];  // CylinderArrays' fields, in its order
+  void set(int slot, const CylinderInertial& c) {
+    field[0][slot] = c.center.x();
+    field[1][slot] = c.center.y();
+    field[2][slot] = c.center.z();
+    field[3][slot] = c.axis.x();
+    field[4][slot] = c.axis.y();
+    field[5][slot] = c.axis.z();
+    field[6][slot] = c.halfLength;
+    field[7][slot] = c.radius;
+  }
+  CylinderInertial at(int slot) const {
+    return {Vec3(field[0][slot], field[1][slot], field[2][slot]),
+            Vec3(field[3][slot], field[4][slot], field[5][slot]), field[6][slot], field[7][slot]};
+  }
+  CylinderArrays arrays() const {
+    return {field[0], field[1], field[2], field[3], field[4], field[5], field[6], field[7]};
+  }
 };
 
 // pass[i] = orientationTest(A_i, B_i) as 1 or 0, for i < count.

@@ -16,6 +16,7 @@
 #include "geometry/relative_distance_test.h"
 #include "geometry/revolution_profile.h"
 #include "tests/core/test_bodies.h"
+#include "tests/core/test_prism_mesh.h"
 
 namespace scatter {
 namespace {
@@ -269,15 +270,85 @@ TEST(CollisionService, OrientationCountsAreThoseOfTheOnePairTest) {
       }
     ASSERT_GT(tested, 200u) << "several blocks of pairs";
     ASSERT_LT(passed, tested) << "the test must reject some";
+    for (OrientationTestForm form : {OrientationTestForm::kOnePair, OrientationTestForm::kBatch})
+      for (int threads : {1, 3}) {
+        SCOPED_TRACE(::testing::Message() << "seed " << seed << " threads " << threads << " form "
+                                          << static_cast<int>(form));
+        CollisionSettings settings;
+        settings.threads = threads;
+        settings.minBodiesForThreads = 1;
+        settings.orientationTestForm = form;
+        CollisionService service = serviceFor(scene, settings);
+        HierarchyCounters c;
+        service.findContacts(scene.states, &c);
+        EXPECT_EQ(c.orientation.pairsIn, tested);
+        EXPECT_EQ(c.orientation.pairsPassed, passed);
+      }
+  }
+}
+
+// randomScene's kinds and a mesh (a 12-sided prism, FCL's narrowphase), so that blocks of
+// pass 2 mix pairs of centred spheres, which skip the orientation test, chain pairs and mesh
+// pairs.
+Scene randomSceneWithMeshes(std::uint64_t seed, int n, double box) {
+  Random rng(seed);
+  const std::vector<std::shared_ptr<const Shape>> kinds = {
+      makeChainShape(chainFromProfile(ogiveProfile(), 12).chain), sphereShape(0.15),
+      makeMeshShape(testing::prismMesh(0.08, 0.6, 12), Mat3::Identity()), sphereShape(0.1)};
+  Scene s;
+  for (int i = 0; i < n; ++i) {
+    s.shapes.push_back(kinds[rng.integer(0, static_cast<int>(kinds.size()) - 1)]);
+    s.masses.push_back(testing::randomMass(rng));
+    s.states.push_back(testing::randomState(rng, box));
+  }
+  return s;
+}
+
+// Pass 2's two forms of the orientation test [3]-[7] (OrientationTestForm) give the same
+// collide() report, bit for bit (contacts, counters, impulses, states), on one thread and on
+// three: the batch's verdicts are the one-pair test's, and each pair's later stages run in the
+// same order.
+TEST(CollisionService, OrientationTestFormsGiveTheSameReport) {
+  for (std::uint64_t seed : {31u, 32u}) {
+    const Scene scene = randomSceneWithMeshes(seed, 260, 2.2);
     for (int threads : {1, 3}) {
+      SCOPED_TRACE(::testing::Message() << "seed " << seed << " threads " << threads);
       CollisionSettings settings;
+      settings.restitution = 0.6;
       settings.threads = threads;
       settings.minBodiesForThreads = 1;
-      CollisionService service = serviceFor(scene, settings);
-      HierarchyCounters c;
-      service.findContacts(scene.states, &c);
-      EXPECT_EQ(c.orientation.pairsIn, tested) << "seed " << seed << " threads " << threads;
-      EXPECT_EQ(c.orientation.pairsPassed, passed) << "seed " << seed << " threads " << threads;
+      std::vector<CollisionReport> reports;
+      std::vector<std::vector<BodyState>> after;
+      for (OrientationTestForm form : {OrientationTestForm::kOnePair, OrientationTestForm::kBatch,
+                                       OrientationTestForm::kAuto}) {
+        settings.orientationTestForm = form;
+        CollisionService service = serviceFor(scene, settings);
+        after.push_back(scene.states);
+        reports.push_back(service.collide(after.back()));
+      }
+      const CollisionReport& one = reports[0];
+      ASSERT_GT(one.counters.orientation.pairsIn, 3u * 32u) << "several blocks";
+      ASSERT_LT(one.counters.orientation.pairsPassed, one.counters.orientation.pairsIn);
+      ASSERT_GT(one.counters.orientation.pairsPassed, one.counters.element.pairsPassed);
+      ASSERT_GT(one.impulses.size(), 20u);
+      for (std::size_t r = 1; r < reports.size(); ++r) {
+        const CollisionReport& other = reports[r];
+        EXPECT_TRUE(sameContacts(one.contacts, other.contacts)) << "form " << r;
+        for (auto [x, y] : {std::pair{one.counters.relativeDistance, other.counters.relativeDistance},
+                            std::pair{one.counters.orientation, other.counters.orientation},
+                            std::pair{one.counters.element, other.counters.element}}) {
+          EXPECT_EQ(x.pairsIn, y.pairsIn) << "form " << r;
+          EXPECT_EQ(x.pairsPassed, y.pairsPassed) << "form " << r;
+        }
+        ASSERT_EQ(one.impulses.size(), other.impulses.size()) << "form " << r;
+        for (std::size_t i = 0; i < one.impulses.size(); ++i) {
+          EXPECT_EQ(one.impulses[i].contactIndex, other.impulses[i].contactIndex);
+          EXPECT_TRUE(sameBits(&one.impulses[i].impulse, &other.impulses[i].impulse, 1));
+        }
+        EXPECT_EQ(one.sweeps, other.sweeps);
+        for (std::size_t i = 0; i < after[0].size(); ++i)
+          EXPECT_TRUE(sameBits(after[0][i], after[r][i])) << "form " << r << " body " << i;
+      }
     }
   }
 }
