@@ -1094,6 +1094,7 @@ void BM_Paired_PrefilterWorth(benchmark::State& state) {
   state.counters["batch_form_cost_over_saving"] = batchPerPair / (queryPerPair * savedShare);
   // Both stages in one batch (prefilterBatch), its verdicts consumed as the two batches' are.
   const double fusedPerPair = seconds[4] / tested;
+  state.SetLabel(batchInstructionsName(BatchInstructions::kBest));
   state.counters["fused_ns"] = 1e9 * fusedPerPair;
   state.counters["fused_over_query"] = fusedPerPair / queryPerPair;
   state.counters["fused_cost_over_saving"] = fusedPerPair / (queryPerPair * savedShare);
@@ -1111,6 +1112,79 @@ void BM_Paired_PrefilterWorth(benchmark::State& state) {
   state.counters["service_one_pair_over_query"] = serviceOnePairPerPair / queryPerPair;
 }
 BENCHMARK(BM_Paired_PrefilterWorth)->MinTime(0.5);
+
+// 3. The orientation batch on each instruction path this CPU has (kEveryBatchPath: the widest,
+// AVX2 at most, the SSE2 baseline), and the one-pair test, over the same placed cylinders of
+// the overlap batch, in the same iterations. Each path must give the one-pair verdicts.
+void BM_Paired_OrientationBatchPaths(benchmark::State& state) {
+  const OverlapBatch& batch = overlapBatch(0);
+  const Shape& shape = *fineBody().shape;
+  const int count = static_cast<int>(batch.pairs.size());
+  std::array<std::array<std::vector<double>, 8>, 2> fields;
+  std::vector<std::array<CylinderInertial, 2>> cylinders;
+  for (const MeshPair& p : batch.pairs) {
+    auto& pair = cylinders.emplace_back();
+    int side = 0;
+    for (const MeshPose* pose : {&p.a, &p.b}) {
+      const CylinderInertial c = placeCylinder(shape.boundingCylinder, pose->position, pose->rotation);
+      pair[side] = c;
+      const double f[8] = {c.center.x(), c.center.y(), c.center.z(), c.axis.x(),
+                           c.axis.y(),   c.axis.z(),   c.halfLength, c.radius};
+      for (int k = 0; k < 8; ++k) fields[side][k].push_back(f[k]);
+      ++side;
+    }
+  }
+  std::array<CylinderArrays, 2> arrays;
+  for (int side = 0; side < 2; ++side) {
+    const auto& f = fields[side];
+    arrays[side] = {f[0].data(), f[1].data(), f[2].data(), f[3].data(),
+                    f[4].data(), f[5].data(), f[6].data(), f[7].data()};
+  }
+  std::vector<unsigned char> pass(static_cast<std::size_t>(count));
+  for (BatchInstructions use : kEveryBatchPath) {
+    orientationTestBatch(count, arrays[0], arrays[1], pass.data(), use);
+    for (int i = 0; i < count; ++i)
+      if ((pass[i] != 0) != orientationTest(cylinders[i][0], cylinders[i][1])) {
+        state.SkipWithError("a batch path and the one-pair test disagree");
+        return;
+      }
+  }
+  constexpr int kRepeats = 16;
+  const auto batchPath = [&](BatchInstructions use) {
+    return [&, use]() -> std::size_t {
+      std::size_t passed = 0;
+      for (int rep = 0; rep < kRepeats; ++rep) {
+        orientationTestBatch(count, arrays[0], arrays[1], pass.data(), use);
+        for (int i = 0; i < count; ++i) passed += pass[i];
+        benchmark::ClobberMemory();
+      }
+      return passed;
+    };
+  };
+  std::array<double, 4> seconds{};
+  runPaired<4>(state,
+               {batchPath(kEveryBatchPath[0]), batchPath(kEveryBatchPath[1]),
+                batchPath(kEveryBatchPath[2]),
+                [&]() -> std::size_t {
+                  std::size_t passed = 0;
+                  for (int rep = 0; rep < kRepeats; ++rep) {
+                    for (const auto& c : cylinders) passed += orientationTest(c[0], c[1]);
+                    benchmark::ClobberMemory();
+                  }
+                  return passed;
+                }},
+               seconds);
+  const double tested = static_cast<double>(state.iterations()) * kRepeats * count;
+  state.SetLabel(std::string(batchInstructionsName(kEveryBatchPath[0])) + " / " +
+                 batchInstructionsName(kEveryBatchPath[1]) + " / " +
+                 batchInstructionsName(kEveryBatchPath[2]));
+  state.counters["best_ns"] = 1e9 * seconds[0] / tested;
+  state.counters["avx2_ns"] = 1e9 * seconds[1] / tested;
+  state.counters["baseline_ns"] = 1e9 * seconds[2] / tested;
+  state.counters["one_pair_ns"] = 1e9 * seconds[3] / tested;
+  state.counters["best_over_avx2"] = seconds[0] / seconds[1];
+}
+BENCHMARK(BM_Paired_OrientationBatchPaths)->MinTime(0.5);
 
 // 3. The service itself on the batch's pairs that do not touch, laid out as one scene of
 // isolated pairs (pair k moved to a 10 m grid point, so each body's only candidate is its

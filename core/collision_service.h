@@ -46,7 +46,7 @@ enum class OrientationTestForm {
   kBatch,    // orientationTestBatch over blocks of kOrientationBatchPairs near pairs, then the
              // rest of each pair's stages
 };
-// Pairs per batch: their rotations and cylinders (8 kB, core/orientation_block.h) stay in L1
+// Pairs per batch: their rotations and cylinders (17 kB, core/orientation_block.h) stay in L1
 // until the element tests read them.
 inline constexpr int kOrientationBatchPairs = 64;
 

@@ -14,7 +14,7 @@ namespace scatter {
 template <int kPairs>
 struct OrientationBlock {
   // Uninitialised storage (Eigen's matrices, plain doubles): a 2-body service fills one block
-  // per call, and zeroing 8 kB would cost it more than the test.
+  // per call, and zeroing 17 kB would cost it more than the test.
   std::array<Mat3, kPairs> rotationA, rotationB;
   CylinderBlock<kPairs> cylinderA, cylinderB;
   std::array<unsigned char, kPairs> oriented;

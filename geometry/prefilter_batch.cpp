@@ -55,8 +55,9 @@ unsigned char pairVerdict(const PairArrays& p, int k) {
 // baseline, as register pairs, ran out of registers: slower than one pair at a time.)
 using Lanes2 = double __attribute__((vector_size(16)));
 using Lanes4 = double __attribute__((vector_size(32)));
+using Lanes8 = double __attribute__((vector_size(64)));  // AVX-512F
 template <class Lanes>
-using MaskOf = decltype(Lanes{} < Lanes{});  // each lane all ones (true) or all zeros
+using BitsOf = decltype(Lanes{} < Lanes{});  // the lanes as integers, for bit operations
 template <class Lanes>
 constexpr int kLaneCount = sizeof(Lanes) / sizeof(double);
 
@@ -64,6 +65,27 @@ constexpr int kLaneCount = sizeof(Lanes) / sizeof(double);
 // Lanes pass by value only between always-inline functions, never across a call, so the
 // baseline's and AVX2's different conventions for passing them never meet.
 #pragma GCC diagnostic ignored "-Wpsabi"
+
+// The comparisons: on two and four lanes a vector of lanes all ones (true) or all zeros; on
+// eight, a bit per lane (AVX-512's mask register), since GCC 12 makes eight-lane comparisons
+// with a vector result into scalar ones. Predicates 1 and 2 are the ordered, signalling < and
+// <= that the vector operators compile to, so NaN compares false either way.
+template <class Lanes>
+SCATTER_LANES_INLINE BitsOf<Lanes> lessEqual(Lanes a, Lanes b) {
+  return a <= b;
+}
+template <class Lanes>
+SCATTER_LANES_INLINE BitsOf<Lanes> less(Lanes a, Lanes b) {
+  return a < b;
+}
+SCATTER_LANES_INLINE unsigned lessEqual(Lanes8 a, Lanes8 b) {
+  return __builtin_ia32_cmppd512_mask(a, b, 2, 0xff, 4);
+}
+SCATTER_LANES_INLINE unsigned less(Lanes8 a, Lanes8 b) {
+  return __builtin_ia32_cmppd512_mask(a, b, 1, 0xff, 4);
+}
+template <class Lanes>
+using MaskOf = decltype(less(Lanes{}, Lanes{}));
 
 template <class Lanes>
 SCATTER_LANES_INLINE Lanes load(const double* p) {
@@ -75,7 +97,7 @@ SCATTER_LANES_INLINE Lanes load(const double* p) {
 // |x| as std::abs gives it: the sign bit cleared (also for -0 and NaN).
 template <class Lanes>
 SCATTER_LANES_INLINE Lanes magnitude(Lanes x) {
-  using Mask = MaskOf<Lanes>;
+  using Mask = BitsOf<Lanes>;
   const Lanes negativeZero = Lanes{} * -1.0;
   return reinterpret_cast<Lanes>(reinterpret_cast<Mask>(x) & ~reinterpret_cast<Mask>(negativeZero));
 }
@@ -98,6 +120,15 @@ SCATTER_LANES_INLINE void storeVerdicts(MaskOf<Lanes4> verdict, unsigned char* p
   std::memcpy(pass, &bytes, sizeof bytes);
 }
 
+// Eight lanes: the mask's bits four at a time, as above (one multiply for eight bits would
+// carry between bytes).
+SCATTER_LANES_INLINE void storeVerdicts(MaskOf<Lanes8> verdict, unsigned char* pass) {
+  const std::uint32_t low = ((verdict & 0xfu) * 0x00204081u) & 0x01010101u;
+  const std::uint32_t high = (((verdict >> 4) & 0xfu) * 0x00204081u) & 0x01010101u;
+  std::memcpy(pass, &low, sizeof low);
+  std::memcpy(pass + 4, &high, sizeof high);
+}
+
 // orientation_detail::view, lane by lane, operation for operation (see there for the why).
 template <class Lanes>
 SCATTER_LANES_INLINE MaskOf<Lanes> view(Lanes s, Lanes sOther, Lanes cosAB, Lanes separation2,
@@ -105,15 +136,15 @@ SCATTER_LANES_INLINE MaskOf<Lanes> view(Lanes s, Lanes sOther, Lanes cosAB, Lane
                                         Lanes radiusOther, Lanes reach2) {
   using Mask = MaskOf<Lanes>;
   const Lanes axialExcess = magnitude(s) - halfLength - halfLengthOther * magnitude(cosAB);
-  const Mask axial =
-      (axialExcess <= 0.0) | (axialExcess * axialExcess <= radiusOther * radiusOther * sin2);
+  const Mask axial = lessEqual(axialExcess, Lanes{}) |
+                     lessEqual(axialExcess * axialExcess, radiusOther * radiusOther * sin2);
   const Lanes offset2 = separation2 - s * s;
   const Lanes offsetAlong = magnitude(cosAB * s - sOther);
   const Lanes halfSin2 = halfLengthOther * sin2;
-  const Mask interior = offsetAlong < halfSin2;
-  const Mask nearestInside = offset2 * sin2 - offsetAlong * offsetAlong <= reach2 * sin2;
+  const Mask interior = less(offsetAlong, halfSin2);
+  const Mask nearestInside = lessEqual(offset2 * sin2 - offsetAlong * offsetAlong, reach2 * sin2);
   const Mask nearestEnd =
-      offset2 + halfLengthOther * (halfSin2 - (offsetAlong + offsetAlong)) <= reach2;
+      lessEqual(offset2 + halfLengthOther * (halfSin2 - (offsetAlong + offsetAlong)), reach2);
   return axial & (nearestEnd | (interior & nearestInside));
 }
 
@@ -153,7 +184,7 @@ SCATTER_LANES_INLINE MaskOf<Lanes> sphereLanes(const SphereArrays& a, const Sphe
   const Lanes dy = load<Lanes>(a.centerY + i) - load<Lanes>(b.centerY + i);
   const Lanes dz = load<Lanes>(a.centerZ + i) - load<Lanes>(b.centerZ + i);
   const Lanes reach = load<Lanes>(a.radius + i) + load<Lanes>(b.radius + i);
-  return (dx * dx + dy * dy) + dz * dz <= reach * reach;
+  return lessEqual((dx * dx + dy * dy) + dz * dz, reach * reach);
 }
 
 // The whole batch; inlined into each entry below, so each is compiled for its instructions.
@@ -191,12 +222,25 @@ __attribute__((target("avx2"))) void batchAvx2(int count, const PairArrays& p,
   batch<Lanes4, kStages>(count, p, pass);
 }
 
+// AVX-512F, again without FMA: eight lanes. (The multiplies bound the batch, and a core with
+// 512-bit multiply pipes does twice as many a cycle.)
+template <Stages kStages>
+__attribute__((target("avx512f"))) void batchAvx512(int count, const PairArrays& p,
+                                                   unsigned char* pass) {
+  batch<Lanes8, kStages>(count, p, pass);
+}
+
+bool hasAvx512() { return __builtin_cpu_supports("avx512f"); }  // CPU and OS (libgcc checks XCR0)
+bool hasAvx2() { return __builtin_cpu_supports("avx2"); }
+
 #endif
 
 template <Stages kStages>
 void runBatch(int count, const PairArrays& p, unsigned char* pass, BatchInstructions use) {
 #if defined(__x86_64__) && defined(__GNUC__)
-  if (use == BatchInstructions::kBest && __builtin_cpu_supports("avx2"))
+  if (use == BatchInstructions::kBest && hasAvx512())
+    batchAvx512<kStages>(count, p, pass);
+  else if (use != BatchInstructions::kBaseline && hasAvx2())
     batchAvx2<kStages>(count, p, pass);
   else
     batchBaseline<kStages>(count, p, pass);
@@ -207,6 +251,17 @@ void runBatch(int count, const PairArrays& p, unsigned char* pass, BatchInstruct
 }
 
 }  // namespace
+
+const char* batchInstructionsName(BatchInstructions use) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (use == BatchInstructions::kBest && hasAvx512()) return "avx512f";
+  if (use != BatchInstructions::kBaseline && hasAvx2()) return "avx2";
+  return "sse2";
+#else
+  (void)use;
+  return "scalar";
+#endif
+}
 
 void relativeDistanceTestBatch(int count, const double* ax, const double* ay, const double* az,
                                const double* ar, const double* bx, const double* by,

@@ -1,6 +1,7 @@
 // The two prefilters of the decision hierarchy over batches of pairs: the relative distance
-// test of model.md [1]-[2] and the body orientation test of [3]-[7], four pairs at a time
-// where the CPU has AVX2, two (SSE2, the x86-64 baseline) where it has not (issue 3: the
+// test of model.md [1]-[2] and the body orientation test of [3]-[7], eight pairs at a time
+// where the CPU has AVX-512F, four where it has AVX2, two (SSE2, the x86-64 baseline) where
+// it has neither (issue 3: the
 // prefilters must cost little next to the FCL query they save; one pair at a time the
 // orientation test's ~90 scalar operations are most of that cost).
 //
@@ -16,10 +17,14 @@
 
 namespace scatter {
 
-// Which instructions a batch may use: kBest takes AVX2 where the CPU has it (checked at run
-// time; the build has no -march), else the baseline; kBaseline always the baseline (tests
-// run both).
-enum class BatchInstructions { kBest, kBaseline };
+// Which instructions a batch may use, checked at run time (the build has no -march): kBest
+// the widest the CPU has, AVX-512F (eight lanes), else AVX2 (four), else the baseline SSE2
+// (two); kAvx2 at most AVX2; kBaseline always SSE2. Tests run every one (kEveryBatchPath).
+enum class BatchInstructions { kBest, kAvx2, kBaseline };
+inline constexpr BatchInstructions kEveryBatchPath[] = {
+    BatchInstructions::kBest, BatchInstructions::kAvx2, BatchInstructions::kBaseline};
+// What `use` runs on this CPU: "avx512f", "avx2", "sse2" (or "scalar" off x86-64).
+const char* batchInstructionsName(BatchInstructions use);
 
 // pass[i] = relativeDistanceTest((a_i, ra_i), (b_i, rb_i)) as 1 or 0, for i < count.
 void relativeDistanceTestBatch(int count, const double* ax, const double* ay, const double* az,

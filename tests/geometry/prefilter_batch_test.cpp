@@ -51,14 +51,14 @@ int expectSameVerdicts(const Pairs& pairs, int count) {
     b.push(pairs.b[i]);
   }
   int passed = 0;
-  for (BatchInstructions use : {BatchInstructions::kBest, BatchInstructions::kBaseline}) {
+  for (BatchInstructions use : kEveryBatchPath) {
     std::vector<unsigned char> pass(static_cast<std::size_t>(count) + 8, 7);
     orientationTestBatch(count, a.arrays(), b.arrays(), pass.data(), use);
     passed = 0;
     for (int i = 0; i < count; ++i) {
       const bool expected = orientationTest(pairs.a[i], pairs.b[i]);
       EXPECT_EQ(pass[i], expected ? 1 : 0)
-          << "pair " << i << (use == BatchInstructions::kBest ? " (best)" : " (baseline)");
+          << "pair " << i << " (" << batchInstructionsName(use) << ")";
       passed += expected;
     }
     for (std::size_t i = count; i < pass.size(); ++i) EXPECT_EQ(pass[i], 7) << "past the end";
@@ -239,7 +239,7 @@ int expectSamePrefilterVerdicts(const PrefilterPairs& pairs, int count, int* clo
     sb.push(pairs.centerB[i], pairs.radiusB[i]);
   }
   int passed = 0, close = 0;
-  for (BatchInstructions use : {BatchInstructions::kBest, BatchInstructions::kBaseline}) {
+  for (BatchInstructions use : kEveryBatchPath) {
     std::vector<unsigned char> pass(static_cast<std::size_t>(count) + 8, 7);
     prefilterBatch(count, sa.arrays(), sb.arrays(), a.arrays(), b.arrays(), pass.data(), use);
     passed = close = 0;
@@ -248,7 +248,7 @@ int expectSamePrefilterVerdicts(const PrefilterPairs& pairs, int count, int* clo
                                              pairs.radiusB[i]);
       const bool expected = near && orientationTest(pairs.cylinders.a[i], pairs.cylinders.b[i]);
       EXPECT_EQ(pass[i], expected ? 1 : 0)
-          << "pair " << i << (use == BatchInstructions::kBest ? " (best)" : " (baseline)");
+          << "pair " << i << " (" << batchInstructionsName(use) << ")";
       passed += expected;
       close += near;
     }

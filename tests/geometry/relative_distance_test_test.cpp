@@ -56,7 +56,7 @@ TEST(RelativeDistanceTest, RandomAgreesWithDistancePredicateAndBatch) {
     ar[i] = rng.uniform(0.01, 2.0);
     br[i] = rng.uniform(0.01, 2.0);
   }
-  for (BatchInstructions use : {BatchInstructions::kBest, BatchInstructions::kBaseline}) {
+  for (BatchInstructions use : kEveryBatchPath) {
     relativeDistanceTestBatch(n, ax.data(), ay.data(), az.data(), ar.data(), bx.data(),
                               by.data(), bz.data(), br.data(), pass.data(), use);
     passes = 0;
@@ -114,7 +114,7 @@ TEST(RelativeDistanceTest, BatchAtTheEdgeNonFiniteAndEveryCount) {
   const int total = static_cast<int>(ax.size());
   int passedAll = 0;
   for (int count : {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, total}) {
-    for (BatchInstructions use : {BatchInstructions::kBest, BatchInstructions::kBaseline}) {
+    for (BatchInstructions use : kEveryBatchPath) {
       std::vector<unsigned char> pass(static_cast<std::size_t>(count) + 8, 7);
       relativeDistanceTestBatch(count, ax.data(), ay.data(), az.data(), ar.data(), bx.data(),
                                 by.data(), bz.data(), br.data(), pass.data(), use);
