@@ -41,6 +41,7 @@
 #include "core/broadphase.h"
 #include "core/collision_service.h"
 #include "core/mesh_body.h"
+#include "core/near_pairs.h"
 #include "core/orientation_block.h"
 #include "core/placement.h"
 #include "geometry/fcl_geometry.h"
@@ -956,19 +957,17 @@ void BM_Paired_PrefilterWorth(benchmark::State& state) {
   // FCL query reads the same attitudes), and timed with it would bury the tests' few ns in
   // the placements' 30. Pass 1 keeping every pair is timed too: what it costs without the test.
   const auto pairStates = statesOf(batch.pairs);
-  std::vector<int> near(placed.size());
   std::vector<InertialSphere> spheres;  // bodies 2k and 2k + 1 are pair k, as the service holds them
-  for (const auto& pl : placed)
+  std::vector<BodyPair> listed, near;
+  for (const auto& pl : placed) {
+    listed.emplace_back(static_cast<int>(spheres.size()), static_cast<int>(spheres.size()) + 1);
     for (const Placed& body : pl) spheres.push_back({body.center, r});
+  }
+  near.reserve(listed.size());
   const auto passOne = [&](bool distanceTest) {
-    std::size_t nearCount = 0;
-    for (int i = 0; i < count; ++i) {
-      const InertialSphere &a = spheres[2 * i], &b = spheres[2 * i + 1];
-      near[nearCount] = i;
-      nearCount += boxesOverlap(a.center, a.radius, b.center, b.radius) &
-                   (!distanceTest || relativeDistanceTest(a.center, a.radius, b.center, b.radius));
-    }
-    return nearCount;
+    near.clear();
+    keepNearPairs(listed, spheres.data(), true, distanceTest, near);
+    return near.size();
   };
   std::vector<OrientationBlock<kOrientationBatchPairs>> blocks;
   for (std::size_t c = 0; c < placed.size(); ++c) {
@@ -991,7 +990,7 @@ void BM_Paired_PrefilterWorth(benchmark::State& state) {
     const std::size_t nearCount = passOne(true);
     std::size_t passed = 0;
     for (std::size_t c = 0; c < nearCount; ++c) {
-      const auto& pl = placed[near[c]];
+      const auto& pl = placed[static_cast<std::size_t>(near[c].first / 2)];
       passed += orientationTest(pl[0].cylinder, pl[1].cylinder);
     }
     return passed;

@@ -1,6 +1,7 @@
 add_library(scatter_core
   broadphase.cpp
   pair_list.cpp
+  near_pairs.cpp
   collision_service.cpp
   element_test.cpp
   host_integrator.cpp

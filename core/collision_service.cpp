@@ -13,12 +13,12 @@
 #include "core/broadphase.h"
 #include "core/element_test.h"
 #include "core/impulse.h"
+#include "core/near_pairs.h"
 #include "core/orientation_block.h"
 #include "core/pair_list.h"
 #include "core/placement.h"
 #include "core/thread_pool.h"
 #include "geometry/orientation_test.h"
-#include "geometry/relative_distance_test.h"
 
 namespace scatter {
 namespace {
@@ -329,8 +329,9 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
   std::vector<int>& nearCount = s.changedAt;
   if (withLevers) nearCount.assign(static_cast<std::size_t>(n), 0);
 
-  // Pass 1, branch-free over every candidate: the grid's box test and the relative distance
-  // test [1]-[2] on the bounding spheres; the pairs past both are kept in order. Only their
+  // Pass 1, branch-free over every candidate (core/near_pairs.h): the grid's box test and the
+  // relative distance test [1]-[2] on the bounding spheres; the pairs past both are kept in
+  // order. Only their
   // states are fetched, in pass 2 (fetching every listed pair's states cost a cache line fill
   // for three pairs out of four that go no further).
   parallel(chunkCount, [&](int k) {
@@ -350,30 +351,9 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
         for (int j = i + 1; j < n; ++j) chunk.allPairs.emplace_back(i, j);
       pairs = chunk.allPairs;
     }
-    const bool boxTest = on.broadphase, distanceTest = on.relativeDistanceTest;
-    // In blocks, so that the kept list holds only the near pairs (a quarter of the listed ones,
-    // 2 B a body instead of 7 at 10^6 spheres).
-    constexpr std::size_t kBlock = 256;
-    std::array<BodyPair, kBlock> block;
-    for (std::size_t blockBegin = 0; blockBegin < pairs.size(); blockBegin += kBlock) {
-      const std::size_t blockEnd = std::min(pairs.size(), blockBegin + kBlock);
-      std::size_t blockNear = 0;
-      for (std::size_t c = blockBegin; c < blockEnd; ++c) {
-        if (c + 2 * kPrefetchAhead < pairs.size()) {  // bodyB is anywhere in memory
-          const int ahead = pairs[c + 2 * kPrefetchAhead].second;
-          __builtin_prefetch(&s.spheres[ahead]);
-        }
-        const auto [i, j] = pairs[c];
-        const InertialSphere &si = s.spheres[i], &sj = s.spheres[j];
-        const bool box = !boxTest || boxesOverlap(si.center, si.radius, sj.center, sj.radius);
-        const bool close =
-            !distanceTest || relativeDistanceTest(si.center, si.radius, sj.center, sj.radius);
-        counters.broadphase.pairsPassed += box;
-        block[blockNear] = pairs[c];
-        blockNear += box & close;
-      }
-      chunk.near.insert(chunk.near.end(), block.begin(), block.begin() + blockNear);
-    }
+    const bool distanceTest = on.relativeDistanceTest;
+    counters.broadphase.pairsPassed =
+        keepNearPairs(pairs, s.spheres.data(), on.broadphase, distanceTest, chunk.near);
     if (distanceTest) {
       counters.relativeDistance.pairsIn = counters.broadphase.pairsPassed;
       counters.relativeDistance.pairsPassed = chunk.near.size();

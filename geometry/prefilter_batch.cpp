@@ -3,12 +3,9 @@
 #include <cstdint>
 #include <cstring>
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>  // declares the AVX builtins for the target("avx2") code below
-#endif
-
 #include "geometry/orientation_test.h"
 #include "geometry/relative_distance_test.h"
+#include "geometry/simd_lanes.h"
 
 namespace scatter {
 namespace {
@@ -51,83 +48,7 @@ unsigned char pairVerdict(const PairArrays& p, int k) {
 
 #if defined(__x86_64__) && defined(__GNUC__)
 
-// Lanes of doubles: two in an SSE2 register (the baseline), four in an AVX2 one. (Four on the
-// baseline, as register pairs, ran out of registers: slower than one pair at a time.)
-using Lanes2 = double __attribute__((vector_size(16)));
-using Lanes4 = double __attribute__((vector_size(32)));
-using Lanes8 = double __attribute__((vector_size(64)));  // AVX-512F
-template <class Lanes>
-using BitsOf = decltype(Lanes{} < Lanes{});  // the lanes as integers, for bit operations
-template <class Lanes>
-constexpr int kLaneCount = sizeof(Lanes) / sizeof(double);
-
-#define SCATTER_LANES_INLINE __attribute__((always_inline)) inline
-// Lanes pass by value only between always-inline functions, never across a call, so the
-// baseline's and AVX2's different conventions for passing them never meet.
-#pragma GCC diagnostic ignored "-Wpsabi"
-
-// The comparisons: on two and four lanes a vector of lanes all ones (true) or all zeros; on
-// eight, a bit per lane (AVX-512's mask register), since GCC 12 makes eight-lane comparisons
-// with a vector result into scalar ones. Predicates 1 and 2 are the ordered, signalling < and
-// <= that the vector operators compile to, so NaN compares false either way.
-template <class Lanes>
-SCATTER_LANES_INLINE BitsOf<Lanes> lessEqual(Lanes a, Lanes b) {
-  return a <= b;
-}
-template <class Lanes>
-SCATTER_LANES_INLINE BitsOf<Lanes> less(Lanes a, Lanes b) {
-  return a < b;
-}
-SCATTER_LANES_INLINE unsigned lessEqual(Lanes8 a, Lanes8 b) {
-  return __builtin_ia32_cmppd512_mask(a, b, 2, 0xff, 4);
-}
-SCATTER_LANES_INLINE unsigned less(Lanes8 a, Lanes8 b) {
-  return __builtin_ia32_cmppd512_mask(a, b, 1, 0xff, 4);
-}
-template <class Lanes>
-using MaskOf = decltype(less(Lanes{}, Lanes{}));
-
-template <class Lanes>
-SCATTER_LANES_INLINE Lanes load(const double* p) {
-  Lanes v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-
-// |x| as std::abs gives it: the sign bit cleared (also for -0 and NaN).
-template <class Lanes>
-SCATTER_LANES_INLINE Lanes magnitude(Lanes x) {
-  using Mask = BitsOf<Lanes>;
-  const Lanes negativeZero = Lanes{} * -1.0;
-  return reinterpret_cast<Lanes>(reinterpret_cast<Mask>(x) & ~reinterpret_cast<Mask>(negativeZero));
-}
-
-// Each lane's verdict as a byte 0 or 1, one store for all lanes: the lanes' sign bits
-// (movemask), then bit k moved to byte k by one multiply (x86 is little-endian). (Narrowing
-// the lanes to bytes one by one took ~17 instructions of a ~150-instruction step.)
-SCATTER_LANES_INLINE void storeVerdicts(MaskOf<Lanes2> verdict, unsigned char* pass) {
-  const unsigned bits =
-      static_cast<unsigned>(__builtin_ia32_movmskpd(reinterpret_cast<Lanes2>(verdict)));
-  const std::uint16_t bytes = static_cast<std::uint16_t>((bits * 0x81u) & 0x0101u);
-  std::memcpy(pass, &bytes, sizeof bytes);
-}
-// (GCC's builtins, not the intrinsics: an intrinsic's target would not inline into the lane
-// templates, which get AVX2 only where batchAvx2 inlines them.)
-SCATTER_LANES_INLINE void storeVerdicts(MaskOf<Lanes4> verdict, unsigned char* pass) {
-  const unsigned bits =
-      static_cast<unsigned>(__builtin_ia32_movmskpd256(reinterpret_cast<Lanes4>(verdict)));
-  const std::uint32_t bytes = (bits * 0x00204081u) & 0x01010101u;
-  std::memcpy(pass, &bytes, sizeof bytes);
-}
-
-// Eight lanes: the mask's bits four at a time, as above (one multiply for eight bits would
-// carry between bytes).
-SCATTER_LANES_INLINE void storeVerdicts(MaskOf<Lanes8> verdict, unsigned char* pass) {
-  const std::uint32_t low = ((verdict & 0xfu) * 0x00204081u) & 0x01010101u;
-  const std::uint32_t high = (((verdict >> 4) & 0xfu) * 0x00204081u) & 0x01010101u;
-  std::memcpy(pass, &low, sizeof low);
-  std::memcpy(pass + 4, &high, sizeof high);
-}
+using namespace lanes;
 
 // orientation_detail::view, lane by lane, operation for operation (see there for the why).
 template <class Lanes>
