@@ -71,9 +71,13 @@ void BM_Step_Scatter(benchmark::State& state) {
   CollisionSettings settings;
   settings.threads = static_cast<int>(state.range(2));
   ScatterStep method(scene, n, settings);
+  const std::int64_t rebuildsBefore = method.service().pairListRebuilds();
   runSteps(state, method);
   reportStep(state, n, method.heapBytes(), method.contacts());
   state.counters["impulses"] = static_cast<double>(method.impulses());
+  state.counters["rebuilds_per_step"] =
+      static_cast<double>(method.service().pairListRebuilds() - rebuildsBefore) /
+      static_cast<double>(state.iterations());
   state.counters["service_bytes_per_body"] =
       static_cast<double>(method.service().memory().total()) / n;
 }
