@@ -392,6 +392,14 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
   if (direct) contacts.reserve(s.lastContactCount + s.lastContactCount / 8);
   const bool spheresOnly = centredSpheresOnly();
   const bool orientationInBatches = on.orientationTest && orientationTestInBatches();
+  // A near pair's bodies, as pass 2 reads them.
+  struct PairBodies {
+    int i, j;
+    BodyType typeA, typeB;
+    const Shape& shapeA;
+    const Shape& shapeB;
+    bool centredSpheres() const { return shapeA.isCentredSphere && shapeB.isCentredSphere; }
+  };
   parallel(chunkCount, [&](int k) {
     Scratch::Chunk& chunk = s.chunks[k];
     chunk.contacts.clear();
@@ -414,6 +422,11 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
       prefetchState<0>(states[pj]);
       if (!oneType) __builtin_prefetch(&typeOf_[pj]);
       if (withLevers) __builtin_prefetch(&nearCount[pj]);
+    };
+    const auto bodiesOf = [&](BodyPair pair) SCATTER_INLINE_LAMBDA {
+      const BodyType typeA = typeOf(pair.first), typeB = typeOf(pair.second);
+      return PairBodies{pair.first, pair.second, typeA, typeB, *shapes_[typeA.shape],
+                        *shapes_[typeB.shape]};
     };
     // A contact the element test found, with its placements (none for two centred spheres):
     // kept, and in collide() its lever formed and, if isolated, resolved on the spot.
@@ -459,19 +472,18 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
     // the element test [8]-[11] (one sphere at x = 0 on any axis) nor the lever (q = 0,
     // centredSpheresLever) reads an attitude, so this runs on the positions alone, without
     // forming the placements.
-    const auto centredSpheresPair = [&](int i, int j, BodyType typeA, BodyType typeB,
-                                        const Shape& shapeA,
-                                        const Shape& shapeB) SCATTER_INLINE_LAMBDA {
+    const auto centredSpheresPair = [&](const PairBodies& p) SCATTER_INLINE_LAMBDA {
       ++counters.element.pairsIn;
       const std::optional<ElementContact> element =
-          singleSpheresContact({&shapeA.chain, states[i].positionInertial, Vec3::UnitX()},
-                               {&shapeB.chain, states[j].positionInertial, Vec3::UnitX()});
-      if (element) keepContact(i, j, typeA, typeB, *element, element->pointFromB, nullptr, nullptr);
+          singleSpheresContact({&p.shapeA.chain, states[p.i].positionInertial, Vec3::UnitX()},
+                               {&p.shapeB.chain, states[p.j].positionInertial, Vec3::UnitX()});
+      if (element)
+        keepContact(p.i, p.j, p.typeA, p.typeB, *element, element->pointFromB, nullptr, nullptr);
     };
     // A pair past the orientation test (or with it off): the element test on its placements.
-    const auto placedPair = [&](int i, int j, BodyType typeA, BodyType typeB, const Shape& shapeA,
-                                const Shape& shapeB, Placement& a,
+    const auto placedPair = [&](const PairBodies& p, Placement& a,
                                 Placement& b) SCATTER_INLINE_LAMBDA {
+      const auto [i, j, typeA, typeB, shapeA, shapeB] = p;
       completePlacement(a, shapeA, states[i]);
       completePlacement(b, shapeB, states[j]);
       ++counters.element.pairsIn;
@@ -486,22 +498,19 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
     const auto onePairAtATime = [&]() SCATTER_INLINE_LAMBDA {
       for (std::size_t c = 0; c < near.size(); ++c) {
         prefetchPair(c + kPrefetchAhead);
-        const auto [i, j] = near[c];
-        const BodyType typeA = typeOf(i), typeB = typeOf(j);
-        const Shape& shapeA = *shapes_[typeA.shape];
-        const Shape& shapeB = *shapes_[typeB.shape];
-        if (shapeA.isCentredSphere && shapeB.isCentredSphere) {
-          centredSpheresPair(i, j, typeA, typeB, shapeA, shapeB);
+        const PairBodies p = bodiesOf(near[c]);
+        if (p.centredSpheres()) {
+          centredSpheresPair(p);
           continue;
         }
-        Placement a = placeForPrefilters(shapeA, states[i]);
-        Placement b = placeForPrefilters(shapeB, states[j]);
+        Placement a = placeForPrefilters(p.shapeA, states[p.i]);
+        Placement b = placeForPrefilters(p.shapeB, states[p.j]);
         if (on.orientationTest) {
           ++counters.orientation.pairsIn;
           if (!orientationTest(a.cylinder, b.cylinder)) continue;
           ++counters.orientation.pairsPassed;
         }
-        placedPair(i, j, typeA, typeB, shapeA, shapeB, a, b);
+        placedPair(p, a, b);
       }
     };
     const auto inBlocks = [&]() SCATTER_NOINLINE_LAMBDA {
@@ -515,29 +524,23 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
         block.count = 0;
         for (std::size_t c = blockBegin; c < blockEnd; ++c) {
           prefetchPair(c + kPrefetchAhead);
-          const auto [i, j] = near[c];
-          const Shape& shapeA = *shapes_[typeOf(i).shape];
-          const Shape& shapeB = *shapes_[typeOf(j).shape];
-          if (shapeA.isCentredSphere && shapeB.isCentredSphere) continue;
-          block.add(shapeA, states[i], shapeB, states[j]);
+          const PairBodies p = bodiesOf(near[c]);
+          if (!p.centredSpheres()) block.add(p.shapeA, states[p.i], p.shapeB, states[p.j]);
         }
         block.test();
         counters.orientation.pairsIn += static_cast<std::uint64_t>(block.count);
         int m = 0;
         for (std::size_t c = blockBegin; c < blockEnd; ++c) {
-          const auto [i, j] = near[c];
-          const BodyType typeA = typeOf(i), typeB = typeOf(j);
-          const Shape& shapeA = *shapes_[typeA.shape];
-          const Shape& shapeB = *shapes_[typeB.shape];
-          if (shapeA.isCentredSphere && shapeB.isCentredSphere) {
-            centredSpheresPair(i, j, typeA, typeB, shapeA, shapeB);
+          const PairBodies p = bodiesOf(near[c]);
+          if (p.centredSpheres()) {
+            centredSpheresPair(p);
             continue;
           }
           const int slot = m++;
           if (block.oriented[slot] == 0) continue;
           ++counters.orientation.pairsPassed;
           Placement a = block.placementA(slot), b = block.placementB(slot);
-          placedPair(i, j, typeA, typeB, shapeA, shapeB, a, b);
+          placedPair(p, a, b);
         }
       }
     };
