@@ -1006,6 +1006,18 @@ void BM_Paired_PrefilterWorth(benchmark::State& state) {
   const auto saved = transformsOf(batch.saved);
   const fcl::CollisionGeometryd* model = fineBvh(BvhKind::kObbRss).get();
   constexpr int kPrefilterRepeats = 16;
+  // A path that runs `form` (kept by value: it may be a temporary) kPrefilterRepeats times and
+  // adds up what it returns.
+  const auto repeated = [](const auto& form) {
+    return [form]() -> std::size_t {
+      std::size_t sum = 0;
+      for (int rep = 0; rep < kPrefilterRepeats; ++rep) {
+        sum += form();
+        benchmark::ClobberMemory();
+      }
+      return sum;
+    };
+  };
   std::array<double, 8> seconds{};
   runPaired<8>(state,
                {[&] {
@@ -1050,30 +1062,8 @@ void BM_Paired_PrefilterWorth(benchmark::State& state) {
                   }
                   return passed;
                 },
-                [&] {
-                  std::size_t passed = 0;
-                  for (int rep = 0; rep < kPrefilterRepeats; ++rep) {
-                    passed += serviceBatchForm();
-                    benchmark::ClobberMemory();
-                  }
-                  return passed;
-                },
-                [&] {
-                  std::size_t kept = 0;
-                  for (int rep = 0; rep < kPrefilterRepeats; ++rep) {
-                    kept += passOne(false);
-                    benchmark::ClobberMemory();
-                  }
-                  return kept;
-                },
-                [&] {
-                  std::size_t passed = 0;
-                  for (int rep = 0; rep < kPrefilterRepeats; ++rep) {
-                    passed += serviceOnePairForm();
-                    benchmark::ClobberMemory();
-                  }
-                  return passed;
-                }},
+                repeated(serviceBatchForm), repeated([&] { return passOne(false); }),
+                repeated(serviceOnePairForm)},
                seconds);
   const double tested =
       static_cast<double>(state.iterations()) * kPrefilterRepeats * static_cast<double>(count);

@@ -1,7 +1,6 @@
 #include "core/collision_service.h"
 
 #include <algorithm>
-#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>

@@ -106,8 +106,6 @@ __attribute__((target("avx2"))) std::size_t stageAvx2(std::span<const BodyPair> 
          stageOneAtATime(pairs, c, end, spheres, {true, kDistanceTest}, stage + staged, pastBox);
 }
 
-bool hasAvx2() { return __builtin_cpu_supports("avx2"); }
-
 #endif
 
 }  // namespace
@@ -116,21 +114,17 @@ std::uint64_t keepNearPairs(std::span<const BodyPair> pairs, const InertialSpher
                             bool boxTest, bool distanceTest, std::vector<BodyPair>& near,
                             BatchInstructions use) {
   const Flags flags{boxTest, distanceTest};
-  bool lanes = false;
-#if defined(__x86_64__) && defined(__GNUC__)
-  lanes = boxTest && use != BatchInstructions::kBaseline && hasAvx2();
-#else
-  (void)use;
-#endif
+  // Four lanes at most: eight-lane gathers of the spheres were not tried.
+  [[maybe_unused]] const bool inLanes = boxTest && batchLanes(use) >= 4;
   std::uint64_t pastBox = 0;
   std::array<BodyPair, kStage> stage;
   for (std::size_t begin = 0; begin < pairs.size(); begin += kStage) {
     const std::size_t end = std::min(pairs.size(), begin + kStage);
     std::size_t staged = 0;
 #if defined(__x86_64__) && defined(__GNUC__)
-    if (lanes && distanceTest)
+    if (inLanes && distanceTest)
       staged = stageAvx2<true>(pairs, begin, end, spheres, stage.data(), pastBox);
-    else if (lanes)
+    else if (inLanes)
       staged = stageAvx2<false>(pairs, begin, end, spheres, stage.data(), pastBox);
     else
 #endif

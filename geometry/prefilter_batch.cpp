@@ -151,20 +151,22 @@ __attribute__((target("avx512f"))) void batchAvx512(int count, const PairArrays&
   batch<Lanes8, kStages>(count, p, pass);
 }
 
-bool hasAvx512() { return __builtin_cpu_supports("avx512f"); }  // CPU and OS (libgcc checks XCR0)
-bool hasAvx2() { return __builtin_cpu_supports("avx2"); }
-
 #endif
 
 template <Stages kStages>
 void runBatch(int count, const PairArrays& p, unsigned char* pass, BatchInstructions use) {
 #if defined(__x86_64__) && defined(__GNUC__)
-  if (use == BatchInstructions::kBest && hasAvx512())
-    batchAvx512<kStages>(count, p, pass);
-  else if (use != BatchInstructions::kBaseline && hasAvx2())
-    batchAvx2<kStages>(count, p, pass);
-  else
-    batchBaseline<kStages>(count, p, pass);
+  switch (batchLanes(use)) {
+    case 8:
+      batchAvx512<kStages>(count, p, pass);
+      return;
+    case 4:
+      batchAvx2<kStages>(count, p, pass);
+      return;
+    default:
+      batchBaseline<kStages>(count, p, pass);
+      return;
+  }
 #else
   (void)use;
   for (int i = 0; i < count; ++i) pass[i] = pairVerdict<kStages>(p, i);
@@ -173,15 +175,29 @@ void runBatch(int count, const PairArrays& p, unsigned char* pass, BatchInstruct
 
 }  // namespace
 
-const char* batchInstructionsName(BatchInstructions use) {
+int batchLanes(BatchInstructions use) {
 #if defined(__x86_64__) && defined(__GNUC__)
-  if (use == BatchInstructions::kBest && hasAvx512()) return "avx512f";
-  if (use != BatchInstructions::kBaseline && hasAvx2()) return "avx2";
-  return "sse2";
+  // __builtin_cpu_supports answers for the CPU and the OS (libgcc checks XCR0).
+  if (use == BatchInstructions::kBest && __builtin_cpu_supports("avx512f")) return 8;
+  if (use != BatchInstructions::kBaseline && __builtin_cpu_supports("avx2")) return 4;
+  return 2;
 #else
   (void)use;
-  return "scalar";
+  return 1;
 #endif
+}
+
+const char* batchInstructionsName(BatchInstructions use) {
+  switch (batchLanes(use)) {
+    case 8:
+      return "avx512f";
+    case 4:
+      return "avx2";
+    case 2:
+      return "sse2";
+    default:
+      return "scalar";
+  }
 }
 
 void relativeDistanceTestBatch(int count, const double* ax, const double* ay, const double* az,

@@ -23,7 +23,10 @@ namespace scatter {
 enum class BatchInstructions { kBest, kAvx2, kBaseline };
 inline constexpr BatchInstructions kEveryBatchPath[] = {
     BatchInstructions::kBest, BatchInstructions::kAvx2, BatchInstructions::kBaseline};
-// What `use` runs on this CPU: "avx512f", "avx2", "sse2" (or "scalar" off x86-64).
+// The lanes `use` gets on this CPU: 8 (AVX-512F), 4 (AVX2), 2 (SSE2), or 1 off x86-64. The
+// one place that decides it, for these batches and for the collision service's pass 1.
+int batchLanes(BatchInstructions use);
+// The same as a name: "avx512f", "avx2", "sse2" or "scalar".
 const char* batchInstructionsName(BatchInstructions use);
 
 // pass[i] = relativeDistanceTest((a_i, ra_i), (b_i, rb_i)) as 1 or 0, for i < count.
