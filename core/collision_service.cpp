@@ -1,9 +1,9 @@
 #include "core/collision_service.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <stdexcept>
 #include <type_traits>
@@ -120,8 +120,9 @@ struct CollisionService::Scratch {
   std::vector<Group> groups;
   std::vector<int> sortStart;
   std::vector<AppliedImpulse> sortedImpulses;
-  // Per body: its near pairs (pass 1 of a collide()), then the union-find's parents, then the
-  // impulse sweeps' stamps.
+  // Per thread, per body: its near pairs in pass 1 of a collide(), stopped at 2.
+  std::vector<std::vector<std::uint8_t>> nearCounts;
+  // Per body: the union-find's parents, then the impulse sweeps' stamps (collide()).
   std::vector<int> changedAt;
 
   ThreadPool* poolFor(int threads, int spinMicroseconds) {
@@ -227,6 +228,7 @@ ServiceMemory CollisionService::memory() const {
         (s.contactsBefore.capacity() + s.sortStart.capacity()) * sizeof(int) +
         s.sortedImpulses.capacity() * sizeof(AppliedImpulse) +
         s.groups.capacity() * sizeof(Scratch::Group);
+    for (const std::vector<std::uint8_t>& counts : s.nearCounts) m.stepScratch += counts.capacity();
     for (const Scratch::Group& g : s.groups)
       m.stepScratch += g.contacts.capacity() * sizeof(Scratch::ClusteredContact) +
                        g.evaluatedAt.capacity() * sizeof(int) +
@@ -323,17 +325,30 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
     chunkCount = (n + kAllPairsRows - 1) / kAllPairsRows;
   }
   if (static_cast<int>(s.chunks.size()) < chunkCount) s.chunks.resize(chunkCount);
-  // collide(): how many near pairs each body is in, counted in pass 1 (integer sums: the same
-  // whatever the threads' order).
-  std::vector<int>& nearCount = s.changedAt;
-  if (withLevers) nearCount.assign(static_cast<std::size_t>(n), 0);
+  // collide(): how many near pairs each body is in, counted in pass 1 by each thread in an
+  // array of its own, each count stopped at 2 (pass 2 asks only whether a body's total is 1).
+  // One shared array took locked adds, whose lines the two cores passed back and forth: pass 1
+  // at 72,200 spheres took 3.0 ns a body on two threads against 1.5 with plain adds. The sum
+  // of the arrays is 1 exactly when one thread counted the body once and the others not at all,
+  // whichever thread ran which chunk.
+  const int countArrays = pool ? pool->threadCount() : 1;
+  if (withLevers) {
+    s.nearCounts.resize(static_cast<std::size_t>(countArrays));
+    for (std::vector<std::uint8_t>& counts : s.nearCounts)
+      counts.assign(static_cast<std::size_t>(n), 0);
+  }
+  const auto inOneNearPair = [&](int body) SCATTER_INLINE_LAMBDA {
+    int total = 0;
+    for (int t = 0; t < countArrays; ++t) total += s.nearCounts[t][body];
+    return total == 1;
+  };
 
   // Pass 1, branch-free over every candidate (core/near_pairs.h): the grid's box test and the
   // relative distance test [1]-[2] on the bounding spheres; the pairs past both are kept in
   // order. Only their
   // states are fetched, in pass 2 (fetching every listed pair's states cost a cache line fill
   // for three pairs out of four that go no further).
-  parallel(chunkCount, [&](int k) {
+  const auto pass1 = [&](int k, int thread) {
     Scratch::Chunk& chunk = s.chunks[k];
     chunk.near.clear();
     HierarchyCounters& counters = chunk.counters;
@@ -357,19 +372,18 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
       counters.relativeDistance.pairsIn = counters.broadphase.pairsPassed;
       counters.relativeDistance.pairsPassed = chunk.near.size();
     }
-    // Atomic adds only with other threads: a locked add waits for its cache line, where a plain
-    // one lets the misses overlap.
-    if (withLevers && pool)
+    if (withLevers) {
+      std::uint8_t* counts = s.nearCounts[thread].data();
       for (const auto& [i, j] : chunk.near) {
-        std::atomic_ref<int>(nearCount[i]).fetch_add(1, std::memory_order_relaxed);
-        std::atomic_ref<int>(nearCount[j]).fetch_add(1, std::memory_order_relaxed);
+        counts[i] = static_cast<std::uint8_t>(counts[i] + (counts[i] < 2));
+        counts[j] = static_cast<std::uint8_t>(counts[j] + (counts[j] < 2));
       }
-    else if (withLevers)
-      for (const auto& [i, j] : chunk.near) {
-        ++nearCount[i];
-        ++nearCount[j];
-      }
-  });
+    }
+  };
+  if (pool)
+    pool->parallelForWithThread(chunkCount, pass1);
+  else
+    for (int k = 0; k < chunkCount; ++k) pass1(k, 0);
 
   // Pass 2: the orientation and element tests [3]-[11] of the near pairs. In collide(), a
   // contact of two bodies that are in no other near pair is isolated: no other contact of the
@@ -420,7 +434,8 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
       prefetchState<0>(states[pi]);
       prefetchState<0>(states[pj]);
       if (!oneType) __builtin_prefetch(&typeOf_[pj]);
-      if (withLevers) __builtin_prefetch(&nearCount[pj]);
+      if (withLevers)
+        for (int t = 0; t < countArrays; ++t) __builtin_prefetch(&s.nearCounts[t][pj]);
     };
     const auto bodiesOf = [&](BodyPair pair) SCATTER_INLINE_LAMBDA {
       const BodyType typeA = typeOf(pair.first), typeB = typeOf(pair.second);
@@ -447,7 +462,7 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
                              masses_[typeB.mass], b->rotation.transpose(), contact.armB,
                              contact.normalInertial);
       const int index = static_cast<int>(found.size() - chunkBegin) - 1;  // within the chunk
-      if (nearCount[i] != 1 || nearCount[j] != 1) {
+      if (!inOneNearPair(i) || !inOneNearPair(j)) {
         chunk.clustered.push_back({index, {i, j}});
         if (spheresOnly)
           chunk.sphereLevers.push_back(withNormal(lever, contact.normalInertial));
@@ -679,10 +694,10 @@ void CollisionService::collide(std::span<BodyState> states, CollisionReport& rep
   std::size_t clusteredCount = 0;
   for (int k = 0; k < chunkCount; ++k) clusteredCount += s.chunks[k].clustered.size();
   const bool byIsland = groups > 1 || clusteredCount > kIslandSweepsAbove;
-  // One array per body serves three stages in turn: pass 1's near-pair counts (read last in
-  // pass 2), the union-find's parents (dealing is their last use), then the sweeps' stamps
-  // (each group sets its bodies' to 0 first: a group holds whole islands, so no two groups
-  // share a body).
+  // One array per body serves two stages in turn: the union-find's parents (dealing is their
+  // last use), then the sweeps' stamps (each group sets its bodies' to 0 first: a group holds
+  // whole islands, so no two groups share a body). Neither reads an entry it has not written.
+  s.changedAt.resize(static_cast<std::size_t>(n));
   std::vector<int>& parent = s.changedAt;
   std::vector<int>& changedAt = s.changedAt;
   if (static_cast<int>(s.groups.size()) < groups) s.groups.resize(static_cast<std::size_t>(groups));
@@ -716,7 +731,6 @@ void CollisionService::collide(std::span<BodyState> states, CollisionReport& rep
   const bool spheresOnly = centredSpheresOnly();
   const auto dealIslands = [&] {
     if (byIsland) {
-      parent.resize(static_cast<std::size_t>(n));
       for (int k = 0; k < chunkCount; ++k) {
         const auto& list = s.chunks[k].clustered;
         for (std::size_t q = 0; q < list.size(); ++q) {

@@ -81,7 +81,10 @@ void ThreadPool::runTasks(int self) {
       const int k = next.fetch_add(1, std::memory_order_relaxed);
       if (k >= end) break;
       try {
-        (*task_)(k);
+        if (task_)
+          (*task_)(k);
+        else
+          (*taskWithThread_)(k, self);
       } catch (...) {
         std::lock_guard lock(mutex_);
         if (failedAt_ < 0 || k < failedAt_) {
@@ -98,9 +101,19 @@ void ThreadPool::runTasks(int self) {
 }
 
 void ThreadPool::parallelFor(int count, const std::function<void(int)>& task) {
+  run(count, &task, nullptr);
+}
+
+void ThreadPool::parallelForWithThread(int count,
+                                       const std::function<void(int, int)>& task) {
+  run(count, nullptr, &task);
+}
+
+void ThreadPool::run(int count, const std::function<void(int)>* task,
+                     const std::function<void(int, int)>* taskWithThread) {
   if (count <= 0) return;
   if (workers_.empty() || count == 1) {
-    for (int k = 0; k < count; ++k) task(k);
+    for (int k = 0; k < count; ++k) task ? (*task)(k) : (*taskWithThread)(k, 0);
     return;
   }
   // A worker still leaving the last job (it found no task left) must be out before the job's
@@ -111,7 +124,8 @@ void ThreadPool::parallelFor(int count, const std::function<void(int)>& task) {
     relax();
     lock.lock();
   }
-  task_ = &task;
+  task_ = task;
+  taskWithThread_ = taskWithThread;
   count_ = count;
   for (int t = 0; t < threadCount(); ++t)
     cursors_[static_cast<std::size_t>(t)].next.store(blockBegin(t), std::memory_order_relaxed);

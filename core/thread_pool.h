@@ -39,8 +39,14 @@ class ThreadPool {
 
   int threadCount() const { return static_cast<int>(workers_.size()) + 1; }
   void parallelFor(int count, const std::function<void(int)>& task);
+  // The same, with the index in [0, threadCount()) of the thread that runs k (the caller is
+  // 0): for scratch of each thread's own, whose combination must not depend on which thread
+  // ran which k (integer sums, say), since that is up to scheduling.
+  void parallelForWithThread(int count, const std::function<void(int, int)>& task);
 
  private:
+  void run(int count, const std::function<void(int)>* task,
+           const std::function<void(int, int)>* taskWithThread);
   void workerLoop(int self);
   void runTasks(int self);
 
@@ -54,7 +60,8 @@ class ThreadPool {
   int sleepers_ = 0;       // workers waiting on wake_, under mutex_
   int inside_ = 0;         // workers between joining a job and leaving it, under mutex_
   // The current job, written under mutex_ while inside_ == 0 (no worker reads it then).
-  const std::function<void(int)>* task_ = nullptr;
+  const std::function<void(int)>* task_ = nullptr;  // or, when null, taskWithThread_
+  const std::function<void(int, int)>* taskWithThread_ = nullptr;
   int count_ = 0;
   // Thread t (the caller is 0, worker w is w + 1) owns the block of tasks
   // [blockBegin(t), blockBegin(t + 1)): it runs its own block first, in order, then takes what

@@ -319,6 +319,33 @@ TEST(ThreadPool, RunsEveryTaskOnceAndRethrowsTheLowestFailure) {
   }
 }
 
+// parallelForWithThread names the thread that runs each task: each thread's scratch is then
+// written by that thread alone (the service's per-thread near-pair counts), so two tasks that
+// ran at the same time never share an index, and the caller, which takes part, is 0.
+TEST(ThreadPool, NamesTheThreadThatRunsEachTask) {
+  for (int threads : {1, 2, 4}) {
+    ThreadPool pool(threads);
+    constexpr int kTasks = 200;
+    std::vector<int> ranOn(kTasks, -1);
+    std::vector<std::atomic<int>> busy(static_cast<std::size_t>(threads));
+    std::atomic<bool> shared{false};
+    const std::thread::id caller = std::this_thread::get_id();
+    std::atomic<bool> callerNotZero{false};
+    pool.parallelForWithThread(kTasks, [&](int k, int thread) {
+      ASSERT_GE(thread, 0);
+      ASSERT_LT(thread, threads);
+      if (busy[static_cast<std::size_t>(thread)].fetch_add(1) != 0) shared = true;
+      if ((std::this_thread::get_id() == caller) != (thread == 0)) callerNotZero = true;
+      std::this_thread::sleep_for(std::chrono::microseconds(50));
+      ranOn[static_cast<std::size_t>(k)] = thread;
+      busy[static_cast<std::size_t>(thread)].fetch_sub(1);
+    });
+    EXPECT_FALSE(shared) << threads << " threads: two running tasks had the same index";
+    EXPECT_FALSE(callerNotZero) << threads << " threads";
+    for (int k = 0; k < kTasks; ++k) EXPECT_GE(ranOn[static_cast<std::size_t>(k)], 0) << k;
+  }
+}
+
 TEST(CollisionThreads, BadThreadCountIsRejected) {
   CollisionSettings settings;
   settings.threads = -1;
