@@ -82,6 +82,21 @@ void BM_Step_Scatter(benchmark::State& state) {
       static_cast<double>(method.service().memory().total()) / n;
 }
 
+// BM_Step_Scatter on the same bodies numbered in space order (scaleSceneInSpaceOrder): what a
+// host that renumbers its bodies (geometry/spatial_order.h) gets, against the generator's
+// random numbering above. The contacts are the same pairs under other ids.
+void BM_StepSpaceOrdered_Scatter(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(1));
+  const ScaleScene& scene = scaleSceneInSpaceOrder(bodyOf(state), n);
+  CollisionSettings settings;
+  settings.threads = static_cast<int>(state.range(2));
+  ScatterStep method(scene, n, settings);
+  runSteps(state, method);
+  reportStep(state, n, method.heapBytes(), method.contacts());
+  state.counters["service_bytes_per_body"] =
+      static_cast<double>(method.service().memory().total()) / n;
+}
+
 // The same step under other motions, to show what the kept pair list (core/pair_list.h) is
 // worth and what it costs: motion 0, the two pose sets of BM_Step_Scatter with the list rebuilt
 // every step (pairListSkin = 0, no coherence used: what the grid alone costs); motion 1, a
@@ -246,6 +261,7 @@ void scaleArgs(benchmark::internal::Benchmark* b, bool threads, bool bullet = fa
 }
 
 BENCHMARK(BM_Step_Scatter)->Apply([](auto* b) { scaleArgs(b, true); });
+BENCHMARK(BM_StepSpaceOrdered_Scatter)->Apply([](auto* b) { scaleArgs(b, true); });
 BENCHMARK(BM_Step_Fcl<fcl::DynamicAABBTreeCollisionManagerd>)
     ->Apply([](auto* b) { scaleArgs(b, false); });
 BENCHMARK(BM_Step_Fcl<fcl::DynamicAABBTreeCollisionManager_Arrayd>)

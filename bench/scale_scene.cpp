@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "bench/poses.h"
+#include "geometry/spatial_order.h"
 
 namespace scatter::bench {
 
@@ -43,6 +44,26 @@ const ScaleScene& scaleScene(ScaleBody body, int n, double neighbours) {
     BodyState& b = s.states[1][i];
     b = a;
     b.positionInertial += Vec3(jit(rng), jit(rng), jit(rng));
+  }
+  return s;
+}
+
+const ScaleScene& scaleSceneInSpaceOrder(ScaleBody body, int n) {
+  static std::map<std::pair<int, int>, std::unique_ptr<ScaleScene>> cache;
+  auto& slot = cache[{static_cast<int>(body), n}];
+  if (slot) return *slot;
+  const ScaleScene& random = scaleScene(body, n);
+  std::vector<Vec3> positions(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) positions[i] = random.states[0][i].positionInertial;
+  const std::vector<int> order =
+      spaceFillingOrder(positions, 2.0 * random.shape->boundingSphere.radius);
+  slot = std::make_unique<ScaleScene>();
+  ScaleScene& s = *slot;
+  s.shape = random.shape;
+  s.mass = random.mass;
+  for (int set = 0; set < 2; ++set) {
+    s.states[set].resize(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) s.states[set][k] = random.states[set][order[k]];
   }
   return s;
 }

@@ -28,4 +28,9 @@ struct ScaleScene {
 // Built once per (body, n, neighbours) and kept for the process.
 const ScaleScene& scaleScene(ScaleBody body, int n, double neighbours = kScaleNeighbours);
 
+// The same bodies numbered in space order (spaceFillingOrder, geometry/spatial_order.h, on pose
+// set 0 with cubes of a bounding sphere's diameter), as a host that renumbers its bodies would
+// hand them over. scaleScene's own numbering is the generator's, random in space.
+const ScaleScene& scaleSceneInSpaceOrder(ScaleBody body, int n);
+
 }  // namespace scatter::bench

@@ -10,6 +10,7 @@ add_library(scatter_geometry
   mesh_topology.cpp
   prefilter_batch.cpp
   revolution_profile.cpp
+  spatial_order.cpp
   sphere_chain.cpp
   triangle_mesh.cpp
 )
