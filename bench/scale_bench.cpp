@@ -97,6 +97,27 @@ void BM_StepSpaceOrdered_Scatter(benchmark::State& state) {
       static_cast<double>(method.service().memory().total()) / n;
 }
 
+// BM_Step_Scatter with the host's per-body writes (the pose copy between steps, untimed) run on
+// the service's threads (CollisionService::parallelForBodies), as a host whose integrator runs
+// there would: each thread then finds in its own cache the states it wrote. order 0: the
+// generator's numbering; 1: space order (scaleSceneInSpaceOrder).
+void BM_StepHostOnThreads_Scatter(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(1));
+  const ScaleScene& scene = state.range(3) == 0 ? scaleScene(bodyOf(state), n)
+                                                : scaleSceneInSpaceOrder(bodyOf(state), n);
+  CollisionSettings settings;
+  settings.threads = static_cast<int>(state.range(2));
+  ScatterStep method(scene, n, settings);
+  method.setHostOnServiceThreads(true);
+  runSteps(state, method);
+  reportStep(state, n, method.heapBytes(), method.contacts());
+}
+BENCHMARK(BM_StepHostOnThreads_Scatter)
+    ->ArgNames({"body", "bodies", "threads", "order"})
+    ->ArgsProduct({{0, 1}, {72200, 1000000}, {1, 2}, {0, 1}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
 // The same step under other motions, to show what the kept pair list (core/pair_list.h) is
 // worth and what it costs: motion 0, the two pose sets of BM_Step_Scatter with the list rebuilt
 // every step (pairListSkin = 0, no coherence used: what the grid alone costs); motion 1, a

@@ -49,7 +49,14 @@ ScatterStep::ScatterStep(const ScaleScene& scene, int n, const CollisionSettings
 }
 
 void ScatterStep::pose(int poseSet) {
-  copyPoseSet(scene_, poseSet, states_);
+  if (!hostOnServiceThreads_) {
+    copyPoseSet(scene_, poseSet, states_);
+    return;
+  }
+  const std::vector<BodyState>& from = scene_.states[poseSet];
+  service_->parallelForBodies([&](int begin, int end) {
+    std::copy(from.begin() + begin, from.begin() + end, states_.begin() + begin);
+  });
 }
 
 void ScatterStep::step() {

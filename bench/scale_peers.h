@@ -31,6 +31,9 @@ class ScatterStep {
   ScatterStep(const ScaleScene& scene, int n, const CollisionSettings& settings);
   void pose(int poseSet);
   void step();
+  // pose() writes the states from the service's threads (CollisionService::parallelForBodies),
+  // as a host whose integrator runs on them would, instead of from the calling thread.
+  void setHostOnServiceThreads(bool on) { hostOnServiceThreads_ = on; }
 
   CollisionService& service() { return *service_; }
   std::vector<BodyState>& states() { return states_; }
@@ -43,6 +46,7 @@ class ScatterStep {
   std::vector<BodyState> states_;
   std::unique_ptr<CollisionService> service_;
   CollisionReport report_;  // reused from step to step, as a host would
+  bool hostOnServiceThreads_ = false;
   std::size_t heapBytes_ = 0;
   long contacts_ = 0, impulses_ = 0;
 };

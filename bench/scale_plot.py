@@ -16,6 +16,7 @@ from collections import defaultdict
 METHODS = [  # (key, label, colour)
     ("scatter/1", "scatter, 1 thread", "#1f77b4"),
     ("scatter/2", "scatter, 2 threads", "#17becf"),
+    ("space/1", "scatter, ids in space order, 1 thread", "#9467bd"),
     ("fcl_tree", "FCL DynamicAABBTree", "#d62728"),
     ("fcl_array", "FCL DynamicAABBTree_Array", "#ff7f0e"),
     ("bullet", "Bullet btDbvtBroadphase", "#2ca02c"),
@@ -24,6 +25,9 @@ BODIES = {0: "spheres", 1: "12-sphere chains"}
 
 
 def method_of(name):
+    if name.startswith("BM_StepSpaceOrdered_Scatter"):
+        threads = re.search(r"threads:(\d+)", name).group(1)
+        return "space/1" if threads == "1" else None
     if name.startswith("BM_Step_Scatter"):
         return "scatter/" + re.search(r"threads:(\d+)", name).group(1)
     if "DynamicAABBTreeCollisionManager_Arrayd" in name:

@@ -249,6 +249,23 @@ ServiceMemory CollisionService::memory() const {
   return m;
 }
 
+void CollisionService::parallelForBodies(const std::function<void(int, int)>& fn) const {
+  const int n = bodyCount();
+  Scratch& s = scratch();
+  ThreadPool* pool =
+      n >= settings_.minBodiesForThreads
+          ? s.poolFor(resolvedThreadCount(settings_.threads), settings_.workerSpinMicroseconds)
+          : nullptr;
+  // The blocks of the bounding-sphere loop of findContactsWith, so the pool gives each block
+  // to the same thread there and here.
+  const int blocks = (n + kSphereBlock - 1) / kSphereBlock;
+  const auto block = [&](int k) { fn(k * kSphereBlock, std::min(n, (k + 1) * kSphereBlock)); };
+  if (pool)
+    pool->parallelFor(blocks, block);
+  else
+    for (int k = 0; k < blocks; ++k) block(k);
+}
+
 std::int64_t CollisionService::pairListRebuilds() const {
   return scratch_ ? scratch_->pairList.rebuilds() : 0;
 }

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -173,6 +174,16 @@ class CollisionService {
   // page fault per 4 kB on first touch, and at 10^6 spheres (30 MB of contacts) those faults
   // took 20 of a step's 97 ms on the 2-core VM (docs/performance.md).
   void collide(std::span<BodyState> states, CollisionReport& report);
+
+  // Runs fn(begin, end) over the body ids [0, bodyCount()) in blocks, on the service's
+  // threads: each block on the thread that forms those bodies' bounding spheres in a step, and,
+  // the pair list being in body order, tests most of their pairs. A host's per-body work (its
+  // integrator) run this way leaves each state in the cache of the thread that reads it next;
+  // written on the host's one thread instead, every state another thread reads is a line
+  // passed between the cores (about 200 ns each on the 2-vCPU VM, docs/performance.md). fn
+  // must touch only the bodies of its range; every block has run when this returns. Runs on
+  // the caller alone where a step would (one thread, or fewer than minBodiesForThreads bodies).
+  void parallelForBodies(const std::function<void(int begin, int end)>& fn) const;
 
   // Totals over every collide() call since construction.
   const HierarchyCounters& totalCounters() const { return totals_; }

@@ -346,6 +346,60 @@ TEST(ThreadPool, NamesTheThreadThatRunsEachTask) {
   }
 }
 
+// parallelForBodies hands a host every body once, in blocks that split [0, N) in order, on the
+// pool when the service would step on it and on the caller otherwise; a host that writes its
+// states there gets the step it would get writing them itself.
+TEST(CollisionThreads, ParallelForBodiesCoversEveryBodyOnce) {
+  const auto ball = makeChainShape(makeSingleSphere(0.1));
+  const MassProperties mass = testing::solidSphereMass(1.0, 0.1);
+  for (int threads : {1, 2, 3}) {
+    for (int n : {0, 5, 20000, 30001}) {
+      CollisionSettings settings;
+      settings.threads = threads;
+      CollisionService service(settings);
+      service.reserveBodies(n);
+      for (int i = 0; i < n; ++i) service.addBody(ball, mass);
+      std::vector<std::atomic<int>> visits(static_cast<std::size_t>(n));
+      std::atomic<bool> badRange{false}, offCaller{false};
+      const std::thread::id caller = std::this_thread::get_id();
+      service.parallelForBodies([&](int begin, int end) {
+        if (begin < 0 || end > n || begin >= end) badRange = true;
+        if (std::this_thread::get_id() != caller) offCaller = true;
+        for (int i = begin; i < end; ++i) ++visits[static_cast<std::size_t>(i)];
+      });
+      EXPECT_FALSE(badRange) << threads << " threads, " << n << " bodies";
+      for (int i = 0; i < n; ++i)
+        ASSERT_EQ(visits[static_cast<std::size_t>(i)].load(), 1) << "body " << i << " of " << n;
+      // Below minBodiesForThreads (20,000) or on one thread, the caller runs every block.
+      if (threads == 1 || n < settings.minBodiesForThreads) EXPECT_FALSE(offCaller) << n;
+    }
+  }
+  // The step after a host wrote its states through it: the same bits as after writing them on
+  // the calling thread.
+  testing::Random rng(5);
+  const int n = 24000;
+  std::vector<BodyState> poses(n);
+  for (BodyState& b : poses) {
+    b.positionInertial = Vec3(rng.uniform(0, 6), rng.uniform(0, 6), rng.uniform(0, 6));
+    b.velocityInertial = Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+  }
+  CollisionSettings two;
+  two.threads = 2;
+  CollisionService a(two), b(two);
+  for (int i = 0; i < n; ++i) {
+    a.addBody(ball, mass);
+    b.addBody(ball, mass);
+  }
+  std::vector<BodyState> statesA = poses, statesB(n);
+  b.parallelForBodies([&](int begin, int end) {
+    std::copy(poses.begin() + begin, poses.begin() + end, statesB.begin() + begin);
+  });
+  const CollisionReport reportA = a.collide(statesA), reportB = b.collide(statesB);
+  ASSERT_GT(reportA.impulses.size(), 100u);
+  ASSERT_EQ(reportA.impulses.size(), reportB.impulses.size());
+  EXPECT_EQ(std::memcmp(statesA.data(), statesB.data(), sizeof(BodyState) * statesA.size()), 0);
+}
+
 TEST(CollisionThreads, BadThreadCountIsRejected) {
   CollisionSettings settings;
   settings.threads = -1;
