@@ -280,7 +280,6 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
 void CollisionService::findContacts(std::span<const BodyState> states,
                                     std::vector<Contact>& contacts,
                                     HierarchyCounters* countersOut) const {
-  contacts.clear();
   findContactsWith(states, countersOut, {}, contacts);
 }
 
@@ -419,7 +418,10 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
   // One thread runs the chunks in order, so their contacts can go straight into `contacts`,
   // in the order the join would give, without the copy (0.24 ms at 72,200 spheres).
   const bool direct = pool == nullptr;
-  if (direct) contacts.reserve(s.lastContactCount + s.lastContactCount / 8);
+  if (direct) {
+    contacts.clear();
+    contacts.reserve(s.lastContactCount + s.lastContactCount / 8);
+  }
   const bool spheresOnly = centredSpheresOnly();
   const bool orientationInBatches = on.orientationTest && orientationTestInBatches();
   // A near pair's bodies, as pass 2 reads them.
@@ -592,16 +594,25 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
   s.chunksUsed = chunkCount;
   s.lastContactCount = contactCount;
   if (countersOut) *countersOut = counters;
-  if (!direct && !deferJoin) joinChunkContacts(s, contacts, contactCount);
+  if (!direct && !deferJoin) joinChunkContacts(s, contacts, contactCount, *pool);
 }
 
-// Joined by one thread: in parallel (into a zero-filled vector) it took longer (0.5-0.6
-// against 0.3-0.4 ms for 17,500 contacts).
+// Each chunk's contacts are copied by the thread that runs the chunk in pass 2 (the pool gives
+// a chunk to the same thread in each pass), into the elements the vector kept from the last
+// step. Copied by one thread, the other thread's chunks were read on the far core, and each
+// line that core then wrote in the next step's pass 2 had to be taken back from this one: at
+// 72,200 spheres its chunks took 46 us against 16 (docs/performance.md, session 12). Resizing
+// from empty would have this thread write every element first, with the same effect.
 void CollisionService::joinChunkContacts(const Scratch& s, std::vector<Contact>& contacts,
-                                         std::size_t count) {
-  contacts.reserve(count);
+                                         std::size_t count, ThreadPool& pool) {
+  contacts.resize(count);
+  std::vector<std::size_t> offsets(static_cast<std::size_t>(s.chunksUsed) + 1, 0);
   for (int k = 0; k < s.chunksUsed; ++k)
-    contacts.insert(contacts.end(), s.chunks[k].contacts.begin(), s.chunks[k].contacts.end());
+    offsets[k + 1] = offsets[k] + static_cast<std::size_t>(s.chunks[k].contactCount);
+  pool.parallelFor(s.chunksUsed, [&](int k) {
+    const std::vector<Contact>& from = s.chunks[k].contacts;
+    std::copy(from.begin(), from.end(), contacts.begin() + static_cast<std::ptrdiff_t>(offsets[k]));
+  });
 }
 
 bool CollisionService::centredSpheresOnly() const {
@@ -667,7 +678,6 @@ void CollisionService::collide(std::span<BodyState> states, CollisionReport& rep
   requireOneStatePerBody(states.size());  // before the report is touched
   // report.impulses keeps its length until the sort below writes all of it (growing it from
   // empty would first write every element once more).
-  report.contacts.clear();
   report.sweeps = 0;
   report.sweepLimitReached = false;
   findContactsWith(states, &report.counters, states, report.contacts, /*deferJoin=*/true);
@@ -692,6 +702,7 @@ void CollisionService::collide(std::span<BodyState> states, CollisionReport& rep
   }
   const auto joinedCount = static_cast<std::size_t>(contactsBefore[chunkCount]);
   if (joinedCount == 0) {
+    report.contacts.clear();
     report.impulses.clear();
     return;
   }
@@ -707,7 +718,20 @@ void CollisionService::collide(std::span<BodyState> states, CollisionReport& rep
   // contacts.) On one thread with few clustered contacts there is one group and no
   // union-find: the whole group counts as one island.
   ThreadPool* pool = s.activePool;
-  const int groups = pool ? 8 * pool->threadCount() : 1;
+  constexpr int kGroupsPerThread = 8;
+  const int threads = pool ? pool->threadCount() : 1;
+  const int groups = pool ? kGroupsPerThread * threads : 1;
+  // An island goes to one of the groups of the thread whose share of the ids holds its root
+  // (the pool runs groups [8 t, 8 t + 8) on thread t first, as it runs the bodies' blocks and
+  // the chunks of pass 2 in id order): where ids follow space, the island's states and levers
+  // are then that thread's own. Dealt by root % groups, half the islands were swept on the
+  // other core, whose reads and writes of states, levers and stamps each moved a line.
+  const auto groupOf = [&](int root) {
+    if (groups == 1) return 0;
+    const int owner = static_cast<int>(std::min<long long>(
+        threads - 1, static_cast<long long>(root) * threads / std::max(n, 1)));
+    return owner * kGroupsPerThread + root % kGroupsPerThread;
+  };
   std::size_t clusteredCount = 0;
   for (int k = 0; k < chunkCount; ++k) clusteredCount += s.chunks[k].clustered.size();
   const bool byIsland = groups > 1 || clusteredCount > kIslandSweepsAbove;
@@ -772,7 +796,7 @@ void CollisionService::collide(std::span<BodyState> states, CollisionReport& rep
         if (byIsland) prefetchParents(s.chunks[k].clustered, q);
         const Scratch::ClusteredContact& contact = s.chunks[k].clustered[q];
         const int root = byIsland ? findRoot(contact.bodies.first) : 0;
-        Scratch::Group& group = s.groups[root % groups];
+        Scratch::Group& group = s.groups[groupOf(root)];
         const int position = static_cast<int>(group.contacts.size());
         const int last = !byIsland ? position - 1 : parent[root] < 0 ? -parent[root] - 2 : -1;
         if (last >= 0)
@@ -788,19 +812,10 @@ void CollisionService::collide(std::span<BodyState> states, CollisionReport& rep
           group.levers.push_back(&s.chunks[k].levers[q]);
       }
   };
-  // With threads the chunks still hold their contacts (without, pass 2 wrote them in place).
-  // Their join and the union-find read and write nothing in common: they run side by side
-  // (the sweeps below read both).
-  if (pool) {
-    pool->parallelFor(2, [&](int task) {
-      if (task == 0)
-        joinChunkContacts(s, report.contacts, joinedCount);
-      else
-        dealIslands();
-    });
-  } else {
-    dealIslands();
-  }
+  // With threads the chunks still hold their contacts (without, pass 2 wrote them in place):
+  // joined first, each chunk on its own thread (see joinChunkContacts), then the union-find.
+  if (pool) joinChunkContacts(s, report.contacts, joinedCount, *pool);
+  dealIslands();
   // A contact whose two bodies got no impulse since it was last found not approaching would
   // find the same S (the same bits: nothing it reads has changed), so a sweep after the first
   // skips it; only contacts next to an impulse are looked at again. Stamps, per group:

@@ -25,6 +25,8 @@
 
 namespace scatter {
 
+class ThreadPool;
+
 // Each stage of the hierarchy can be switched off to measure its worth; a switched-off stage
 // passes every pair on and counts nothing. Switching stages off never changes the contacts
 // found (the prefilters are conservative), only the cost.
@@ -200,18 +202,20 @@ class CollisionService {
   };
   struct Scratch;  // a step's buffers and the thread pool (collision_service.cpp)
   Scratch& scratch() const;
-  // findContacts into `contacts` (empty); for collide(), `resolving` is the same states,
+  // findContacts into `contacts` (replaced; with threads its elements are overwritten in
+  // place, see joinChunkContacts); for collide(), `resolving` is the same states,
   // writable: then each contact's ContactLever is kept in the scratch, and a contact between
   // two bodies that have no other candidate is resolved on the spot (collide() resolves the
   // rest). Without threads the chunks, run in order, write straight into `contacts`. With
   // threads each chunk keeps its own, joined into `contacts` at the end, or, with
-  // `deferJoin`, left in the chunks (collide() joins them itself, beside the union-find).
+  // `deferJoin`, left in the chunks (collide() joins them itself).
   void findContactsWith(std::span<const BodyState> states, HierarchyCounters* counters,
                         std::span<BodyState> resolving, std::vector<Contact>& contacts,
                         bool deferJoin = false) const;
-  // The chunks' contacts, in chunk order, appended to `contacts` (`count` of them in all).
+  // The chunks' contacts, in chunk order, as `contacts` (`count` of them in all), each chunk's
+  // copied on the pool thread that found them.
   static void joinChunkContacts(const Scratch& s, std::vector<Contact>& contacts,
-                                std::size_t count);
+                                std::size_t count, ThreadPool& pool);
   // Throws std::invalid_argument unless there is one state per registered body.
   void requireOneStatePerBody(std::size_t stateCount) const;
   // Every body type a centred sphere: the clustered contacts keep CentredSpheresLevers, their
