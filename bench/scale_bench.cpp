@@ -65,12 +65,14 @@ void runSteps(benchmark::State& state, Method& method) {
       static_cast<double>(faults) / static_cast<double>(state.iterations());
 }
 
-void BM_Step_Scatter(benchmark::State& state) {
+// One scatter step family: `scene`'s bodies on state.range(2) threads, the host's writes
+// between steps on the calling thread or on the service's (ScatterStep::setHostOnServiceThreads).
+void stepScatter(benchmark::State& state, const ScaleScene& scene, bool hostOnServiceThreads) {
   const int n = static_cast<int>(state.range(1));
-  const ScaleScene& scene = scaleScene(bodyOf(state), n);
   CollisionSettings settings;
   settings.threads = static_cast<int>(state.range(2));
   ScatterStep method(scene, n, settings);
+  method.setHostOnServiceThreads(hostOnServiceThreads);
   const std::int64_t rebuildsBefore = method.service().pairListRebuilds();
   runSteps(state, method);
   reportStep(state, n, method.heapBytes(), method.contacts());
@@ -82,19 +84,16 @@ void BM_Step_Scatter(benchmark::State& state) {
       static_cast<double>(method.service().memory().total()) / n;
 }
 
+void BM_Step_Scatter(benchmark::State& state) {
+  stepScatter(state, scaleScene(bodyOf(state), static_cast<int>(state.range(1))), false);
+}
+
 // BM_Step_Scatter on the same bodies numbered in space order (scaleSceneInSpaceOrder): what a
 // host that renumbers its bodies (geometry/spatial_order.h) gets, against the generator's
 // random numbering above. The contacts are the same pairs under other ids.
 void BM_StepSpaceOrdered_Scatter(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(1));
-  const ScaleScene& scene = scaleSceneInSpaceOrder(bodyOf(state), n);
-  CollisionSettings settings;
-  settings.threads = static_cast<int>(state.range(2));
-  ScatterStep method(scene, n, settings);
-  runSteps(state, method);
-  reportStep(state, n, method.heapBytes(), method.contacts());
-  state.counters["service_bytes_per_body"] =
-      static_cast<double>(method.service().memory().total()) / n;
+  stepScatter(state, scaleSceneInSpaceOrder(bodyOf(state), static_cast<int>(state.range(1))),
+              false);
 }
 
 // BM_Step_Scatter with the host's per-body writes (the pose copy between steps, untimed) run on
@@ -103,14 +102,10 @@ void BM_StepSpaceOrdered_Scatter(benchmark::State& state) {
 // generator's numbering; 1: space order (scaleSceneInSpaceOrder).
 void BM_StepHostOnThreads_Scatter(benchmark::State& state) {
   const int n = static_cast<int>(state.range(1));
-  const ScaleScene& scene = state.range(3) == 0 ? scaleScene(bodyOf(state), n)
-                                                : scaleSceneInSpaceOrder(bodyOf(state), n);
-  CollisionSettings settings;
-  settings.threads = static_cast<int>(state.range(2));
-  ScatterStep method(scene, n, settings);
-  method.setHostOnServiceThreads(true);
-  runSteps(state, method);
-  reportStep(state, n, method.heapBytes(), method.contacts());
+  stepScatter(state,
+              state.range(3) == 0 ? scaleScene(bodyOf(state), n)
+                                  : scaleSceneInSpaceOrder(bodyOf(state), n),
+              true);
 }
 BENCHMARK(BM_StepHostOnThreads_Scatter)
     ->ArgNames({"body", "bodies", "threads", "order"})

@@ -712,11 +712,11 @@ void CollisionService::collide(std::span<BodyState> states, CollisionReport& rep
   // The clustered contacts, grouped by island (the connected sets of the contact graph): the
   // islands share no body, so each one's sweeps are those of the whole loop restricted to it,
   // and different islands run on different threads. Islands are dealt to `groups` groups by
-  // their smallest body id (a function of the contacts alone). The islands come from a
-  // union-find over the bodies, linked by index so that a root is its set's smallest id. (Its
-  // three passes on the pool took longer than one serial pass, 0.4 against 0.3 ms for 11,000
-  // contacts.) On one thread with few clustered contacts there is one group and no
-  // union-find: the whole group counts as one island.
+  // their smallest body id (a function of the contacts and the thread count; see groupOf).
+  // The islands come from a union-find over the bodies, linked by index so that a root is its
+  // set's smallest id. (Its three passes on the pool took longer than one serial pass, 0.4
+  // against 0.3 ms for 11,000 contacts.) On one thread with few clustered contacts there is
+  // one group and no union-find: the whole group counts as one island.
   ThreadPool* pool = s.activePool;
   constexpr int kGroupsPerThread = 8;
   const int threads = pool ? pool->threadCount() : 1;
