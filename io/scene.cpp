@@ -689,6 +689,9 @@ MassInput readMass(const Reader& in, const Json& body, const std::string& path,
   if (!mass && !inertia) in.fail(field(path, "mass"), "missing: give mass and inertia, or density");
   if (!mass) in.fail(field(path, "mass"), "missing (inertia is given, so mass is needed too)");
   const double m = in.positive(*mass, field(path, "mass"));
+  // makeMassProperties refuses it too, but the key to name is this one.
+  if (!std::isnormal(m))
+    in.fail(field(path, "mass"), "is too small to invert (subnormal), got " + formatDouble(m));
   if (!inertia)
     in.fail(field(path, "inertia"), "missing (mass is given, so inertia is needed too)");
   const Mat3 I = readInertia(in, *inertia, field(path, "inertia"));

@@ -3,6 +3,7 @@
 // on the bound) and J I = identity.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -70,6 +71,24 @@ TEST(InertiaProblem, NotFiniteOrZero) {
   i(2, 2) = std::numeric_limits<double>::infinity();
   expectProblem(i, "not finite");
   expectProblem(Mat3::Zero(), "zero");
+}
+
+// A subnormal mass or least moment would make 1/m [34] or J [35]-[36] infinite, and the first
+// impulse would leave a NaN: refused by name. The smallest normal values still invert to
+// finite numbers, and a tiny but normal body (a 1 mm steel ball, 4e-6 kg, 4e-13 kg m^2) passes.
+TEST(MakeMassProperties, SubnormalMassOrMomentsAreRefused) {
+  const double subnormal = std::numeric_limits<double>::denorm_min() * 1024.0;
+  ASSERT_FALSE(std::isnormal(subnormal));
+  EXPECT_THROW(makeMassProperties(subnormal, Mat3::Identity()), std::invalid_argument);
+  expectProblem(Vec3(subnormal, subnormal, subnormal).asDiagonal(), "subnormal");
+  EXPECT_THROW(makeMassProperties(1.0, Vec3(subnormal, subnormal, subnormal).asDiagonal()),
+               std::invalid_argument);
+  const double smallest = std::numeric_limits<double>::min();
+  const MassProperties tiny = makeMassProperties(smallest, Vec3(4, 4, 4).asDiagonal() * smallest);
+  EXPECT_TRUE(std::isfinite(tiny.inverseMass));
+  EXPECT_TRUE(tiny.inverseInertiaBody.allFinite());
+  const MassProperties ball = makeMassProperties(4.1e-6, Mat3::Identity() * 4.1e-13);
+  EXPECT_TRUE(ball.inverseInertiaBody.allFinite());
 }
 
 TEST(MakeMassProperties, MassValidation) {

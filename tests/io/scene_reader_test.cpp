@@ -436,6 +436,30 @@ TEST_F(SceneReader, AMeshFileIsReadOnceAndItsTrianglesShared) {
   for (const SceneBody& b : s.bodies) EXPECT_FALSE(b.shape->fclGeometryBuilt());
 }
 
+// A subnormal mass or inertia would invert to infinity [34]-[36]: each is refused at its own
+// key, naming the body.
+TEST_F(SceneReader, SubnormalMassOrInertiaIsRefusedAtItsKey) {
+  Json scene = scatter::testing::baseScene();
+  scene["bodies"][2]["mass"] = 1e-310;
+  try {
+    read(scene);
+    FAIL() << "a subnormal mass was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "bodies[2].mass");
+    EXPECT_EQ(e.body(), "c");
+    EXPECT_NE(std::string(e.what()).find("subnormal"), std::string::npos) << e.what();
+  }
+  scene = scatter::testing::baseScene();
+  scene["bodies"][0]["inertia"] = {1e-310, 1e-310, 1e-310};
+  try {
+    read(scene);
+    FAIL() << "a subnormal inertia was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "bodies[0].inertia");
+    EXPECT_NE(std::string(e.what()).find("subnormal"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(SceneReader, ErrorMessageFormat) {
   Json scene = scatter::testing::baseScene();
   scene["bodies"][1]["geometry"]["spheres"][0][1] = 0;
