@@ -183,8 +183,10 @@ class CollisionService {
   // integrator) run this way leaves each state in the cache of the thread that reads it next;
   // written on the host's one thread instead, every state another thread reads is a line
   // passed between the cores (about 200 ns each on the 2-vCPU VM, docs/performance.md). fn
-  // must touch only the bodies of its range; every block has run when this returns. Runs on
-  // the caller alone where a step would (one thread, or fewer than minBodiesForThreads bodies).
+  // must touch only the bodies of its range; every block has run when this returns (an
+  // exception from fn is rethrown, the lowest block's). Runs on the caller alone where a step
+  // would (one thread, or fewer than minBodiesForThreads bodies). Like a step, one call at a
+  // time per service: it uses the step's pool.
   void parallelForBodies(const std::function<void(int begin, int end)>& fn) const;
 
   // Totals over every collide() call since construction.
