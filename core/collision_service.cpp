@@ -249,21 +249,28 @@ ServiceMemory CollisionService::memory() const {
   return m;
 }
 
-void CollisionService::parallelForBodies(const std::function<void(int, int)>& fn) const {
+ThreadPool* CollisionService::stepPool() const {
+  return bodyCount() >= settings_.minBodiesForThreads
+             ? scratch().poolFor(resolvedThreadCount(settings_.threads),
+                                 settings_.workerSpinMicroseconds)
+             : nullptr;
+}
+
+// The blocks of the bounding-sphere pass, which parallelForBodies hands a host too: the same
+// blocks on the same pool, so the pool gives each block to the same thread in both.
+void CollisionService::forEachBodyBlock(ThreadPool* pool,
+                                        const std::function<void(int, int)>& fn) const {
   const int n = bodyCount();
-  Scratch& s = scratch();
-  ThreadPool* pool =
-      n >= settings_.minBodiesForThreads
-          ? s.poolFor(resolvedThreadCount(settings_.threads), settings_.workerSpinMicroseconds)
-          : nullptr;
-  // The blocks of the bounding-sphere loop of findContactsWith, so the pool gives each block
-  // to the same thread there and here.
   const int blocks = (n + kSphereBlock - 1) / kSphereBlock;
   const auto block = [&](int k) { fn(k * kSphereBlock, std::min(n, (k + 1) * kSphereBlock)); };
   if (pool)
     pool->parallelFor(blocks, block);
   else
     for (int k = 0; k < blocks; ++k) block(k);
+}
+
+void CollisionService::parallelForBodies(const std::function<void(int, int)>& fn) const {
+  forEachBodyBlock(stepPool(), fn);
 }
 
 std::int64_t CollisionService::pairListRebuilds() const {
@@ -292,10 +299,7 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
   const HierarchySwitches& on = settings_.switches;
   const bool withLevers = !resolving.empty();
   Scratch& s = scratch();
-  ThreadPool* pool =
-      n >= settings_.minBodiesForThreads
-          ? s.poolFor(resolvedThreadCount(settings_.threads), settings_.workerSpinMicroseconds)
-          : nullptr;
+  ThreadPool* pool = stepPool();
   s.activePool = pool;
   const auto parallel = [&](int count, const std::function<void(int)>& task) {
     if (pool)
@@ -312,9 +316,8 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
     s.typeSpheres[t] = {b.centerBody, b.radius, b.centerBody.isZero(0.0)};
   }
   s.spheres.resize(static_cast<std::size_t>(n));
-  parallel((n + kSphereBlock - 1) / kSphereBlock, [&](int k) {
-    const int end = std::min(n, (k + 1) * kSphereBlock);
-    for (int i = k * kSphereBlock; i < end; ++i) {
+  forEachBodyBlock(pool, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
       const Scratch::TypeSphere& t = s.typeSpheres[typeOf_[i]];
       // position + b^T c_body, the inertial centre of the bounding sphere [1].
       s.spheres[i].center =

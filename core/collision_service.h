@@ -204,6 +204,10 @@ class CollisionService {
   };
   struct Scratch;  // a step's buffers and the thread pool (collision_service.cpp)
   Scratch& scratch() const;
+  // The pool a step of this many bodies runs on (created on first use), or none.
+  ThreadPool* stepPool() const;
+  // fn(begin, end) over [0, bodyCount()) in the bounding-sphere pass's blocks, on `pool`.
+  void forEachBodyBlock(ThreadPool* pool, const std::function<void(int, int)>& fn) const;
   // findContacts into `contacts` (replaced; with threads its elements are overwritten in
   // place, see joinChunkContacts); for collide(), `resolving` is the same states,
   // writable: then each contact's ContactLever is kept in the scratch, and a contact between

@@ -59,7 +59,7 @@ std::optional<std::string> inertiaProblem(const Mat3& inertia) {
   if (!(moments(0) > 0.0)) return "inertia is not positive definite";
   // J = I^-1 [36] must be finite: a subnormal least moment (below 2^-1022 kg m^2) overflows it
   // to infinity, and the first impulse would turn the angular rate into NaN.
-  if (!std::isnormal(moments(0)) || !std::isfinite(1.0 / moments(0)))
+  if (!std::isnormal(moments(0)))
     return "least principal moment of inertia is too small to invert (subnormal)";
   if (moments(0) + moments(1) < moments(2) * (1.0 - 1e-9))
     return "principal moments break the triangle inequality (I1 + I2 < I3)";
@@ -69,8 +69,8 @@ std::optional<std::string> inertiaProblem(const Mat3& inertia) {
 MassProperties makeMassProperties(double mass, const Mat3& inertiaBody) {
   if (!std::isfinite(mass) || mass <= 0.0)
     throw std::invalid_argument("mass must be positive and finite");
-  // 1 / m [34] must be finite too: a subnormal mass overflows it.
-  if (!std::isnormal(mass) || !std::isfinite(1.0 / mass))
+  // 1 / m [34] must be finite too: a subnormal mass overflows it (that of a normal one cannot).
+  if (!std::isnormal(mass))
     throw std::invalid_argument("mass is too small to invert (subnormal)");
   if (auto problem = inertiaProblem(inertiaBody)) throw std::invalid_argument(*problem);
   const Mat3 symmetric = 0.5 * (inertiaBody + inertiaBody.transpose());

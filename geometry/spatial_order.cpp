@@ -54,18 +54,14 @@ std::vector<int> spaceFillingOrder(std::span<const Vec3> positions, double cellS
   std::vector<std::pair<std::uint64_t, int>> keyed(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     const Vec3& p = positions[static_cast<std::size_t>(i)];
-    std::uint64_t key = kNonFinite;
-    if (p.allFinite() && std::isfinite(cube)) {
-      key = 0;
+    std::uint64_t key = p.allFinite() ? 0 : kNonFinite;
+    if (p.allFinite() && std::isfinite(cube))
       for (int axis = 0; axis < 3; ++axis) {
         // Below 2^21 - 2 by the choice of `cube`; the clamp only meets the division's rounding.
         const double c = std::floor((p[axis] - lo[axis]) / cube);
         const auto cell = static_cast<std::uint64_t>(std::clamp(c, 0.0, kCubesPerAxis - 1.0));
         key |= spreadBits(cell) << axis;
       }
-    } else if (p.allFinite()) {
-      key = 0;
-    }
     keyed[static_cast<std::size_t>(i)] = {key, i};
   }
   std::sort(keyed.begin(), keyed.end());
