@@ -4,7 +4,10 @@
 #include <atomic>
 #include <cassert>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
+#include <tuple>
 
 #include "core/thread_pool.h"
 
@@ -42,7 +45,25 @@ void forBlocks(ThreadPool* pool, int n, int block, F&& fn) {
 constexpr int kScanBlock = 16384;  // bodies or cells per block of the parallel passes
 constexpr int kAhead = 16;         // software prefetch distance of the gathers, in bodies
 
+std::string coincidentMessage(int count, BodyId firstBody, BodyId secondBody, const Vec3& c) {
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "%d bodies (ids %d, %d, ...) have bounding spheres with one centre (%.17g, %.17g, "
+                "%.17g): %d or more in one place make every pair of them a contact, which no "
+                "bodies that do not pass through one another do (were their positions left out?)",
+                count, firstBody, secondBody, c.x(), c.y(), c.z(), kMaxCoincidentBodies);
+  return text;
+}
+
 }  // namespace
+
+CoincidentBodiesError::CoincidentBodiesError(int count_, BodyId firstBody_, BodyId secondBody_,
+                                             const Vec3& center_)
+    : std::runtime_error(coincidentMessage(count_, firstBody_, secondBody_, center_)),
+      count(count_),
+      firstBody(firstBody_),
+      secondBody(secondBody_),
+      center(center_) {}
 
 int GridBroadphase::findCell(std::int64_t x, std::int64_t y, std::int64_t z) const {
   const std::size_t mask = table_.size() - 1;
@@ -196,6 +217,7 @@ void GridBroadphase::build(CenterArray centers, RadiusArray radii, ThreadPool* p
       buildHashed();
       for (const Cell& c : table_) cells += c.first >= 0;
     }
+    refuseCoincidentCrowds();
     normalChunks_ = (normalCount + kBodiesPerChunk - 1) / kBodiesPerChunk;
   }
   if (stats) {
@@ -203,6 +225,50 @@ void GridBroadphase::build(CenterArray centers, RadiusArray radii, ThreadPool* p
     stats->cellSize = normalCount > 0 ? h_ : 0.0;
     stats->cells = cells;
     stats->dense = normalCount > 0 && dense_;
+  }
+}
+
+// A crowd at one centre lies in one cell, so only cells of kMaxCoincidentBodies or more are
+// looked into (largestCell_ says whether there is one: a scene of spread bodies pays one
+// comparison). Each such cell's centres are sorted, and the first run of equal ones that is
+// too long is reported: cells in their order, which is a function of the input.
+void GridBroadphase::refuseCoincidentCrowds() {
+  if (largestCell_ < kMaxCoincidentBodies) return;
+  const int normalCount = static_cast<int>(sortedId_.size());
+  struct Entry {
+    double x, y, z;
+    int id;
+    auto key() const { return std::tie(x, y, z, id); }
+  };
+  std::vector<Entry> cell;
+  for (int p = 0; p < normalCount;) {
+    int last = p + 1;
+    while (last < normalCount && sortedCell_[last] == sortedCell_[p]) ++last;
+    if (last - p >= kMaxCoincidentBodies) {
+      cell.clear();
+      for (int q = p; q < last; ++q) {
+        const Vec3 c = centers_[sortedId_[q]];
+        cell.push_back({c.x(), c.y(), c.z(), sortedId_[q]});
+      }
+      // -0.0 and 0.0 are one place: compared as doubles, not as bits.
+      std::sort(cell.begin(), cell.end(),
+                [](const Entry& a, const Entry& b) { return a.key() < b.key(); });
+      for (std::size_t r = 0; r < cell.size();) {
+        std::size_t end = r + 1;
+        while (end < cell.size() && cell[end].x == cell[r].x && cell[end].y == cell[r].y &&
+               cell[end].z == cell[r].z)
+          ++end;
+        if (end - r >= static_cast<std::size_t>(kMaxCoincidentBodies)) {
+          // The run is sorted by id within one centre.
+          normalChunks_ = 0;
+          large_.clear();
+          throw CoincidentBodiesError(static_cast<int>(end - r), cell[r].id, cell[r + 1].id,
+                                      Vec3(cell[r].x, cell[r].y, cell[r].z));
+        }
+        r = end;
+      }
+    }
+    p = last;
   }
 }
 
@@ -254,18 +320,23 @@ double GridBroadphase::buildDense(ThreadPool* pool) {
   const int scanBlocks = (cellCount + 4 * kScanBlock - 1) / (4 * kScanBlock);
   std::vector<int> blockSum(static_cast<std::size_t>(scanBlocks) + 1, 0);
   std::vector<double> blockCrowding(static_cast<std::size_t>(scanBlocks), 0.0);
+  std::vector<int> blockLargest(static_cast<std::size_t>(scanBlocks), 0);
   forBlocks(pool, cellCount, 4 * kScanBlock, [&](int begin, int end, int k) {
-    int sum = 0;
+    int sum = 0, largest = 0;
     double squares = 0.0;  // exact: integers far below 2^53
     for (int c = begin; c < end; ++c) {
       squares += static_cast<double>(cellStart_[c]) * cellStart_[c];
+      largest = std::max(largest, cellStart_[c]);
       sum = (cellStart_[c] += sum);
     }
     blockSum[k + 1] = sum;
     blockCrowding[k] = squares;
+    blockLargest[k] = largest;
   });
   double crowding = 0.0;
   for (double b : blockCrowding) crowding += b;
+  largestCell_ = 0;
+  for (int b : blockLargest) largestCell_ = std::max(largestCell_, b);
   for (int k = 0; k < scanBlocks; ++k) blockSum[k + 1] += blockSum[k];
   forBlocks(pool, cellCount, 4 * kScanBlock, [&](int begin, int end, int k) {
     const int offset = blockSum[k];
@@ -335,8 +406,10 @@ void GridBroadphase::buildHashed() {
   }
   // Counting sort of the normal bodies by table slot; within a cell in increasing id.
   int next = 0;
+  largestCell_ = 0;
   for (Cell& c : table_) {
     if (c.first < 0) continue;
+    largestCell_ = std::max(largestCell_, c.count);
     c.first = next;
     next += c.count;
     c.count = 0;

@@ -29,6 +29,7 @@
 #include <cmath>
 #include <cstdint>
 #include <span>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -135,10 +136,29 @@ inline bool boxesOverlap(const Vec3& ca, double ra, const Vec3& cb, double rb) {
 // of 10^4 bodies evenly.
 inline constexpr int kBodiesPerChunk = 1024;
 
+// Bodies whose bounding spheres share one centre, bit for bit, this many or more: k of them
+// make k (k - 1) / 2 pairs, every one a contact, and no scene of bodies that do not pass
+// through one another has them (it takes nested shells). It is what a scene whose bodies
+// were all left at the origin looks like: 6,000 such spheres took 32 s and 6 GB before the
+// allocation failed. The grid refuses them when it is built, before a pair is listed.
+inline constexpr int kMaxCoincidentBodies = 64;
+
+// Thrown by GridBroadphase::build (so by the pair list and the collision service) for a crowd
+// of kMaxCoincidentBodies or more at one centre. Of the first such centre in cell order: how
+// many share it, the two smallest ids among them, and the centre (inertial, m).
+class CoincidentBodiesError : public std::runtime_error {
+ public:
+  CoincidentBodiesError(int count, BodyId firstBody, BodyId secondBody, const Vec3& center);
+  int count;
+  BodyId firstBody, secondBody;
+  Vec3 center;
+};
+
 class GridBroadphase {
  public:
   // Builds the grid of `centers` and `radii` (same length), on the pool's threads if one is
   // given. Scratch buffers are reused between builds; a build is independent of the previous.
+  // Throws CoincidentBodiesError (see above); the grid then holds no chunks.
   void build(CenterArray centers, RadiusArray radii, ThreadPool* pool = nullptr,
              BroadphaseStats* stats = nullptr);
   // After build(): the candidates fall into chunkCount() chunks; chunkCandidates(k, out)
@@ -168,6 +188,7 @@ class GridBroadphase {
   double buildDense(ThreadPool* pool);  // returns the sum of squared cell counts
   void buildHashed();
   BodyPair* scanRange(int first, int last, const SortedSphere& sa, int a, BodyPair* slot) const;
+  void refuseCoincidentCrowds();
 
   // The input of the last build (spans: the caller keeps them alive until the chunks are done).
   CenterArray centers_;
@@ -177,6 +198,7 @@ class GridBroadphase {
   std::int64_t dims_[3] = {0, 0, 0};
   bool dense_ = false;
   int normalChunks_ = 0;
+  int largestCell_ = 0;  // bodies in the fullest cell of the last build
 
   std::vector<Cell> table_;       // hashed: power-of-two size, linear probing
   std::vector<int> cellStart_;    // dense: sorted range of cell c: [start[c], start[c+1])

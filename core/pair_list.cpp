@@ -155,9 +155,12 @@ void PairList::rebuild(CenterArray centers, RadiusArray radii, ThreadPool* pool)
     grownRadii_[i] = radii[i] + 0.5 * skin_;
     builtLargest_ = std::max({builtLargest_, centers[i].cwiseAbs().maxCoeff(), grownRadii_[i]});
   }
-  reusable_ = skin_ > 0.0;
-
+  // Reusable only once built: a build that throws (CoincidentBodiesError) leaves a list that
+  // the next update() must not take for this one.
+  reusable_ = false;
+  pairs_.clear();
   grid_.build(centers, grownRadii_, pool);
+  reusable_ = skin_ > 0.0;
   const int chunks = grid_.chunkCount();
   if (static_cast<int>(gridChunks_.size()) < chunks)
     gridChunks_.resize(static_cast<std::size_t>(chunks));

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "apps/scatter/progress_bar.h"
+#include "core/broadphase.h"
 #include "core/collision_service.h"
 #include "core/host_integrator.h"
 #include "core/simulation.h"
@@ -78,6 +79,26 @@ void reportWarnings(const io::Scene& scene, const std::string& sceneFile, const 
          " body steps less accurate); use a smaller time_step");
 }
 
+// A crowd of bodies at one place (core/broadphase.h) is the scene's fault: it is reported as
+// bad input, at the first body of the crowd, as the scene reader reports a bad key.
+int reportCoincidentBodies(const io::Scene& scene, const std::string& sceneFile,
+                           const CoincidentBodiesError& e) {
+  const auto nameOf = [&](BodyId id) {
+    return id >= 0 && id < static_cast<BodyId>(scene.bodies.size())
+               ? scene.bodies[static_cast<std::size_t>(id)].name
+               : std::to_string(id);
+  };
+  const io::InputError error(
+      sceneFile, "bodies[" + std::to_string(e.firstBody) + "].position", nameOf(e.firstBody),
+      std::to_string(e.count) + " bodies, this one and " + quoted(nameOf(e.secondBody)) +
+          " among them, have one bounding-sphere centre (" + io::formatDouble(e.center.x()) +
+          ", " + io::formatDouble(e.center.y()) + ", " + io::formatDouble(e.center.z()) +
+          "): every pair of them would be a contact. Bodies must not lie on top of one another "
+          "(a body without \"position\" is at the origin)");
+  reportError(error.what());
+  return kExitBadInput;
+}
+
 }  // namespace
 
 void reportError(const std::string& message) {
@@ -130,6 +151,9 @@ int simulate(const SimulateOptions& options) {
   SimulationResult result;
   try {
     result = runSimulation(service, io::initialStates(scene), settings, observers);
+  } catch (const CoincidentBodiesError& e) {
+    progress.finish();
+    return reportCoincidentBodies(scene, options.scene, e);
   } catch (const SimulationError& e) {
     progress.finish();
     const std::string body = e.body >= 0 && e.body < static_cast<int>(scene.bodies.size())
@@ -154,7 +178,12 @@ int collide(const CollideOptions& options) {
   OwningCollisionService service(collisionSettings(scene, options.maxSweeps, options.threads));
   for (const io::SceneBody& b : scene.bodies) service.addBody(b.shape, b.mass, b.initial);
   const std::vector<BodyState> before = service.states();
-  const CollisionReport report = service.collide();
+  CollisionReport report;
+  try {
+    report = service.collide();
+  } catch (const CoincidentBodiesError& e) {
+    return reportCoincidentBodies(scene, options.scene, e);
+  }
   for (std::size_t i = 0; i < service.states().size(); ++i) {
     const BodyState& s = service.states()[i];
     if (!s.velocityInertial.allFinite() || !s.omegaBody.allFinite()) {

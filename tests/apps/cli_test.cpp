@@ -137,6 +137,36 @@ TEST_F(Cli, EveryBadInputRuleExitsTwoWithOneLineAndWritesNothing) {
     EXPECT_EQ(entry.path().extension(), ".json") << entry.path();
 }
 
+// Bodies left on top of one another (here 100 spheres given no position, so all at the
+// origin, beside one placed body) would make every pair of them a contact: both commands
+// refuse the scene as bad input at once, naming the file, the crowd's first body at its
+// position and a second one, and write nothing.
+TEST_F(Cli, ACrowdOfBodiesAtOnePlaceExitsTwo) {
+  Json scene = {{"duration", 0.001}, {"time_step", 1e-4}, {"bodies", Json::array()}};
+  for (int i = 0; i < 101; ++i) {
+    Json body = {{"name", i == 0 ? std::string("placed") : "s" + std::to_string(i)},
+                 {"geometry", {{"type", "sphere"}, {"radius", 0.01}}},
+                 {"mass", 0.01},
+                 {"inertia", {4e-7, 4e-7, 4e-7}}};
+    if (i == 0) body["position"] = {5, 0, 0};
+    scene["bodies"].push_back(body);
+  }
+  const fs::path file = write("crowd.json", scene.dump());
+  const fs::path out = dir_ / "out";
+  for (const bool simulating : {true, false}) {
+    SCOPED_TRACE(simulating ? "simulate" : "collide");
+    const Outcome r = simulating ? simulate(file, out) : scatter("collide " + quote(file));
+    EXPECT_EQ(r.status, 2) << r.err;
+    expectOneLine(r);
+    for (const std::string& part : {file.string(), std::string("bodies[1].position"),
+                                    std::string("\"s1\""), std::string("\"s2\""),
+                                    std::string("100 bodies")})
+      EXPECT_NE(r.err.find(part), std::string::npos) << part << " in " << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 TEST_F(Cli, MissingAndUnreadableFilesExitTwo) {
   const Outcome missing = scatter("collide " + quote(dir_ / "none.json"));
   EXPECT_EQ(missing.status, 2);

@@ -8,10 +8,13 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "core/broadphase.h"
 #include "core/collision_service.h"
+#include "core/thread_pool.h"
 #include "geometry/relative_distance_test.h"
 #include "tests/core/test_bodies.h"
 
@@ -163,6 +166,75 @@ TEST(GridBroadphase, DegenerateScenes) {
   const std::vector<BodyPair> got = grid.pairs(bad.centers, bad.radii);
   const std::vector<BodyPair> expected = {{0, 1}, {0, 4}, {1, 4}};
   EXPECT_EQ(got, expected);
+}
+
+// A crowd of kMaxCoincidentBodies or more at one centre, bit for bit, is refused before a pair
+// is listed, naming the crowd by its two smallest ids; one body fewer is listed in full. As
+// many bodies at distinct centres in one cell pass, and so do two crowds just under the bound
+// side by side in it. Dense grid or hash table, one thread or two: the same error.
+std::optional<CoincidentBodiesError> crowdError(const Scene& s, ThreadPool* pool = nullptr) {
+  GridBroadphase grid;
+  try {
+    grid.build(s.centers, s.radii, pool);
+  } catch (const CoincidentBodiesError& e) {
+    EXPECT_EQ(grid.chunkCount(), 0);  // nothing left to hand out
+    return e;
+  }
+  return std::nullopt;
+}
+
+TEST(GridBroadphase, RefusesACrowdAtOneCentre) {
+  ThreadPool pool(2);
+  for (const bool sparse : {false, true}) {
+    SCOPED_TRACE(sparse ? "hashed" : "dense");
+    Random rng(5005);
+    const Scene spread = randomScene(rng, 1000, sparse ? 20.0 : 0.9, 0.04, 0.06, Vec3::Zero(), false);
+    BroadphaseStats stats;
+    GridBroadphase().pairs(spread.centers, spread.radii, &stats);
+    ASSERT_EQ(stats.dense, !sparse);
+    // Every 7th body from 11 on put at one centre, half of them at x = -0.0.
+    const auto withCrowd = [&](int crowd) {
+      Scene s = spread;
+      for (int k = 0; k < crowd; ++k) s.centers[11 + 7 * k] = Vec3(k % 2 ? -0.0 : 0.0, 0.5, 0.25);
+      return s;
+    };
+    const Scene refused = withCrowd(kMaxCoincidentBodies);
+    for (ThreadPool* p : {static_cast<ThreadPool*>(nullptr), &pool}) {
+      const std::optional<CoincidentBodiesError> e = crowdError(refused, p);
+      ASSERT_TRUE(e.has_value());
+      EXPECT_EQ(e->count, kMaxCoincidentBodies);
+      EXPECT_EQ(e->firstBody, 11);
+      EXPECT_EQ(e->secondBody, 18);
+      EXPECT_EQ(e->center, Vec3(0.0, 0.5, 0.25));
+      EXPECT_NE(std::string(e->what()).find("64 bodies (ids 11, 18, ...)"), std::string::npos)
+          << e->what();
+    }
+    const Scene kept = withCrowd(kMaxCoincidentBodies - 1);
+    EXPECT_FALSE(crowdError(kept, &pool).has_value());
+    checkAgainstBruteForce(kept, "one body under the bound");
+  }
+
+  // 200 bodies in one cell (well inside it), at distinct centres, or as two crowds of 63 at
+  // two centres with the rest spread: no crowd.
+  Random rng(5006);
+  Scene packed;
+  for (int i = 0; i < 200; ++i) {
+    packed.centers.push_back(Vec3(1.0, 2.0, 3.0) + rng.inBox(1e-3));
+    packed.radii.push_back(0.05);
+  }
+  BroadphaseStats stats;
+  EXPECT_FALSE(crowdError(packed).has_value());
+  EXPECT_EQ(GridBroadphase().pairs(packed.centers, packed.radii, &stats).size(), 200u * 199u / 2u);
+  Scene twoCrowds = packed;
+  for (int i = 0; i < 2 * (kMaxCoincidentBodies - 1); ++i)
+    twoCrowds.centers[i] = Vec3(1.0, 2.0, 3.0 + (i % 2) * 1e-4);
+  EXPECT_FALSE(crowdError(twoCrowds).has_value());
+  twoCrowds.centers[198] = Vec3(1.0, 2.0, 3.0);  // one more on the first centre
+  const std::optional<CoincidentBodiesError> e = crowdError(twoCrowds);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->count, kMaxCoincidentBodies);
+  EXPECT_EQ(e->firstBody, 0);
+  EXPECT_EQ(e->secondBody, 2);
 }
 
 // The service with the broadphase on and off: the same contacts, bit for bit, over scenes of

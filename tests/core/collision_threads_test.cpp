@@ -285,6 +285,43 @@ TEST(CollisionThreads, IslandByIslandMatchesThePlainSweeps) {
     }
 }
 
+// A crowd at one centre (CoincidentBodiesError, core/broadphase.h) is refused by collide()
+// and findContacts() on one thread or two with the same error, before a state or the report's
+// contacts are touched, and on every call (no list is kept from the refused build); once the
+// crowd is spread out, the same service gives a fresh service's report, bit for bit.
+TEST(CollisionThreads, ACrowdAtOneCentreIsRefusedUntouched) {
+  const Scene spread = mixedScene(5107, 3000, 1);
+  Scene crowded = spread;
+  for (int k = 0; k < kMaxCoincidentBodies; ++k)  // centred spheres (i % 3 == 0)
+    crowded.states[30 + 3 * k].positionInertial = Vec3(0.1, 0.2, 0.3);
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE(threads);
+    CollisionService service = serviceFor(crowded, threads);
+    for (int call = 0; call < 2; ++call) {
+      std::vector<BodyState> states = crowded.states;
+      CollisionReport report;
+      try {
+        service.collide(states, report);
+        ADD_FAILURE() << "the crowd was not refused";
+      } catch (const CoincidentBodiesError& e) {
+        EXPECT_EQ(e.count, kMaxCoincidentBodies);
+        EXPECT_EQ(e.firstBody, 30);
+        EXPECT_EQ(e.secondBody, 33);
+        EXPECT_EQ(e.center, Vec3(0.1, 0.2, 0.3));
+      }
+      EXPECT_TRUE(report.contacts.empty());
+      for (std::size_t i = 0; i < states.size(); ++i)
+        ASSERT_TRUE(sameState(states[i], crowded.states[i])) << "body " << i;
+      EXPECT_THROW(service.findContacts(states), CoincidentBodiesError);
+    }
+    std::vector<BodyState> a = spread.states, b = spread.states;
+    CollisionService fresh = serviceFor(spread, threads);
+    const CollisionReport expected = fresh.collide(b);
+    ASSERT_GT(expected.contacts.size(), 50u);
+    expectSameReport(service.collide(a), expected);
+  }
+}
+
 TEST(ThreadPool, RunsEveryTaskOnceAndRethrowsTheLowestFailure) {
   ThreadPool pool(4);
   EXPECT_EQ(pool.threadCount(), 4);

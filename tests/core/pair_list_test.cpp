@@ -231,6 +231,22 @@ TEST(PairList, AKeptListChangesNothingTheServiceFinds) {
   EXPECT_GT(contacts, 40u * 100u);
 }
 
+// A build the grid refuses (a crowd at one centre, CoincidentBodiesError) leaves no list to
+// keep: the same crowd is refused again rather than served from the failed build, and once it
+// is spread out the list is rebuilt and is the grid's.
+TEST(PairList, ARefusedCrowdLeavesNoList) {
+  Random rng(7203);
+  const Spheres spread = randomSpheres(rng, 800);
+  Spheres crowded = spread;
+  for (int k = 0; k < kMaxCoincidentBodies; ++k) crowded.centers[5 + 3 * k] = spread.centers[5];
+  PairList list;
+  EXPECT_TRUE(list.update(spread.centers, spread.radii, 0.01));
+  EXPECT_THROW(list.update(crowded.centers, crowded.radii, 0.01), CoincidentBodiesError);
+  EXPECT_THROW(list.update(crowded.centers, crowded.radii, 0.01), CoincidentBodiesError);
+  EXPECT_TRUE(list.update(spread.centers, spread.radii, 0.01));
+  EXPECT_EQ(listed(list, spread), GridBroadphase().pairs(spread.centers, spread.radii));
+}
+
 TEST(PairList, BadSkinIsRejected) {
   CollisionSettings s;
   s.pairListSkin = -0.1;
