@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <optional>
+#include <unordered_map>
 #include <nlohmann/json.hpp>
 #include <utility>
 
@@ -29,8 +31,8 @@ constexpr double kUnitQuaternionTolerance = 1e-9;
 // simulation anyone waits for; it would also overflow the step counter's double arithmetic.
 constexpr double kMaxSteps = 1e10;
 
-// A scene of 10^6 sphere bodies is 176 MB of JSON; it reads in about 18 s and 2 GB, its DOM
-// included. A file much bigger than that is most likely the wrong file (or a device that never
+// A scene of 10^6 sphere bodies is 176-240 MB of JSON; it reads in about 8 s and 0.8 GB (the
+// text and the bodies: each body's document is dropped once read). A file much bigger than that is most likely the wrong file (or a device that never
 // ends), and reading it whole would be the hang the contract forbids. (The cap was 64 MiB,
 // which kept 10^6-body scenes, issue 5's scale, from the command line.)
 constexpr std::size_t kMaxSceneBytes = std::size_t{512} << 20;
@@ -114,20 +116,33 @@ class Reader {
     if (!v.is_object()) fail(key, "must be an object, got " + describe(v));
     return v;
   }
+  // `key()` names the value: formed only for a message (a body's four vectors took 16 strings
+  // of their keys, a quarter of the time a body took to read).
+  template <int N, class Key>
+  Eigen::Matrix<double, N, 1> vectorAt(const Json& v, const Key& key, const char* what) const {
+    if (!v.is_array() || v.size() != N)
+      fail(key(), std::string("must be ") + what + " (an array of " + std::to_string(N) +
+                      " numbers), got " +
+                      (v.is_array() ? "an array of " + std::to_string(v.size()) : describe(v)));
+    Eigen::Matrix<double, N, 1> out;
+    for (int k = 0; k < N; ++k) {
+      const Json& c = v[k];
+      if (c.is_number() && std::isfinite(c.get<double>())) {
+        out(k) = c.get<double>();
+        continue;
+      }
+      out(k) = number(c, element(key(), k));  // fails, naming the element
+    }
+    return out;
+  }
   template <int N>
   Eigen::Matrix<double, N, 1> vector(const Json& v, const std::string& key,
                                      const char* what) const {
-    if (!v.is_array() || v.size() != N)
-      fail(key, std::string("must be ") + what + " (an array of " + std::to_string(N) +
-                    " numbers), got " +
-                    (v.is_array() ? "an array of " + std::to_string(v.size()) : describe(v)));
-    Eigen::Matrix<double, N, 1> out;
-    for (int k = 0; k < N; ++k) out(k) = number(v[k], element(key, k));
-    return out;
+    return vectorAt<N>(v, [&] { return key; }, what);
   }
   Vec3 optionalVec3(const Json& object, const std::string& path, const char* key) const {
     const Json* v = find(object, key);
-    return v ? Vec3(vector<3>(*v, field(path, key), "[x, y, z]")) : Vec3::Zero();
+    return v ? Vec3(vectorAt<3>(*v, [&] { return field(path, key); }, "[x, y, z]")) : Vec3::Zero();
   }
 
  private:
@@ -785,18 +800,142 @@ InputError::InputError(std::string file, std::string key, std::string body, std:
       body_(std::move(body)),
       problem_(std::move(problem)) {}
 
-Scene parseScene(const std::string& text, const std::filesystem::path& file) {
+namespace {
+
+// The bodies in scene order, each checked as it is read against the others' names; then their
+// totals. Finite inputs can still overflow the totals the outputs report (a speed of 1e300 m/s
+// has an infinite kinetic energy), which would then be written as null: each body's, and
+// their sums, must be finite at t = 0. The totals wait for the scene's gravity, which a file
+// may give after its bodies.
+class BodyList {
+ public:
+  BodyList(Reader& in, std::vector<SceneBody>& out) : in_(in), out_(out) {}
+  void setTolerance(std::optional<double> tolerance) { tolerance_ = tolerance; }
+  void add(const Json& v) {
+    const std::size_t i = out_.size();
+    const std::string path = element("bodies", i);
+    SceneBody body = readBody(in_, v, path, cache_, tolerance_);
+    if (const auto [it, inserted] = seen_.emplace(body.name, i); !inserted)
+      in_.fail(field(path, "name"),
+               "duplicate body name (also bodies[" + std::to_string(it->second) + "])");
+    usesTolerance_ |= body.geometryType == "revolution" || body.geometryType == "mesh";
+    out_.push_back(std::move(body));
+    in_.setBody("");
+  }
+  // Whether a body read so far is of a kind the scene's tolerance applies to.
+  bool usesTolerance() const { return usesTolerance_; }
+  // Each body's totals in order, then (`sums`) their sums (bodyTotals: energy, momentum,
+  // angular momentum about the origin under `gravity`).
+  void checkTotals(const Vec3& gravity, bool sums) const {
+    double energy = 0.0;
+    Vec3 linearMomentum = Vec3::Zero(), angularMomentum = Vec3::Zero();
+    for (std::size_t i = 0; i < out_.size(); ++i) {
+      const SceneBody& body = out_[i];
+      const BodyState& s = body.initial;
+      const SystemTotals share = bodyTotals(s, body.mass, gravity);
+      if (!std::isfinite(share.energy) || !share.linearMomentum.allFinite() ||
+          !share.angularMomentum.allFinite()) {
+        in_.setBody(body.name);
+        in_.fail(element("bodies", i),
+                 "its energy, momentum or angular momentum is beyond double precision "
+                 "(largest velocity component " +
+                     formatDouble(s.velocityInertial.cwiseAbs().maxCoeff()) +
+                     " m/s, largest position component " +
+                     formatDouble(s.positionInertial.cwiseAbs().maxCoeff()) + " m)");
+      }
+      energy += share.energy;
+      linearMomentum += share.linearMomentum;
+      angularMomentum += share.angularMomentum;
+    }
+    if (sums && (!std::isfinite(energy) || !linearMomentum.allFinite() || !angularMomentum.allFinite()))
+      in_.fail("bodies", "their total energy, momentum or angular momentum is beyond double precision");
+  }
+
+ private:
+  Reader& in_;
+  std::vector<SceneBody>& out_;
+  std::optional<double> tolerance_;
+  ShapeCache cache_;
+  std::unordered_map<std::string, std::size_t> seen_;
+  bool usesTolerance_ = false;
+};
+
+// Reading the bodies while the parser reads the file (see parseScene): the scene's tolerance
+// if it came before "bodies", whether the streamed reading holds, and the first body error.
+struct BodyStream {
+  std::string key;  // the top-level key being read
+  std::optional<Json> toleranceBefore;
+  bool inBodies = false, bodiesSeen = false, toleranceSet = false, toleranceAfter = false;
+  bool bodiesTwice = false;
+  std::size_t elements = 0;
+  std::optional<InputError> error;  // the first body's error, raised after the top level's
+};
+
+Scene parseSceneText(const std::string& text, const std::filesystem::path& file, bool stream) {
   const std::string fileName = file.string();
+  Reader in(fileName);
+  Scene scene;
+  BodyList list(in, scene.bodies);
+  BodyStream st;
+  // The first body error stops the reading of bodies; it is raised once the top level has
+  // been read, and after the totals of the bodies before it, as a reading in order raises it.
+  const auto addBody = [&](const Json& v) {
+    try {
+      list.add(v);
+    } catch (const InputError& e) {
+      st.error = e;
+      in.setBody("");
+    }
+  };
+  using Event = Json::parse_event_t;
+  // Depth 1: the top level's keys and values; depth 2: the elements of its arrays.
+  const auto callback = [&](int depth, Event event, Json& parsed) {
+    if (depth == 1 && event == Event::key) {
+      st.key = parsed.get<std::string>();
+      st.bodiesTwice |= st.bodiesSeen && st.key == "bodies";
+      st.toleranceAfter |= st.bodiesSeen && st.key == "tolerance";
+      return true;
+    }
+    if (depth == 1 && (event == Event::value || event == Event::array_end ||
+                       event == Event::object_end)) {
+      if (st.inBodies && event == Event::array_end) st.inBodies = false;
+      if (!st.bodiesSeen && st.key == "tolerance") st.toleranceBefore = parsed;
+      return true;
+    }
+    if (depth == 1 && event == Event::array_start && st.key == "bodies") {
+      st.bodiesSeen = st.inBodies = true;
+      return true;
+    }
+    if (depth != 2 || !st.inBodies ||
+        !(event == Event::value || event == Event::array_end || event == Event::object_end))
+      return true;
+    ++st.elements;
+    if (st.bodiesTwice || st.error) return false;
+    if (!st.toleranceSet) {
+      // As the top level reads it below, which reports a bad one first.
+      try {
+        if (st.toleranceBefore) list.setTolerance(in.positive(*st.toleranceBefore, "tolerance"));
+      } catch (const InputError& e) {
+        st.error = e;
+        return false;
+      }
+      st.toleranceSet = true;
+    }
+    addBody(parsed);
+    return false;  // read: dropped from the document
+  };
   Json root;
   try {
-    root = Json::parse(text);
+    root = stream ? Json::parse(text, callback) : Json::parse(text);
   } catch (const Json::exception& e) {
     throwParseFailure(text, fileName, e.what());
   }
-  Reader in(fileName);
+  // Read with the whole document kept: "bodies" twice (the last one counts), or a scene
+  // tolerance given after bodies it may apply to.
+  if (st.bodiesTwice || (st.toleranceAfter && (list.usesTolerance() || st.error)))
+    return parseSceneText(text, file, false);
   if (!root.is_object()) in.fail("", "a scene must be a JSON object, got " + describe(root));
 
-  Scene scene;
   scene.file = file;
   const Json* name = in.find(root, "name");
   scene.name = name ? in.string(*name, "name") : file.stem().string();
@@ -827,38 +966,31 @@ Scene parseScene(const std::string& text, const std::filesystem::path& file) {
     scene.tolerance = in.positive(*tolerance, "tolerance");
 
   const Json& bodies = in.array(in.require(root, "", "bodies"), "bodies", "an array of bodies");
-  if (bodies.empty()) in.fail("bodies", "is empty (a scene needs at least one body)");
-  std::map<std::string, std::size_t> seen;
-  ShapeCache cache;
-  // Finite inputs can still overflow the totals the outputs report (a speed of 1e300 m/s has
-  // an infinite kinetic energy), which would then be written as null: each body's, and their
-  // sums, must be finite at t = 0.
-  double energy = 0.0;
-  Vec3 linearMomentum = Vec3::Zero(), angularMomentum = Vec3::Zero();
-  for (std::size_t i = 0; i < bodies.size(); ++i) {
-    const std::string path = element("bodies", i);
-    SceneBody body = readBody(in, bodies[i], path, cache, scene.tolerance);
-    if (const auto [it, inserted] = seen.emplace(body.name, i); !inserted)
-      in.fail(field(path, "name"),
-              "duplicate body name (also bodies[" + std::to_string(it->second) + "])");
-    const BodyState& s = body.initial;
-    const SystemTotals share = bodyTotals(s, body.mass, scene.gravity);
-    if (!std::isfinite(share.energy) || !share.linearMomentum.allFinite() ||
-        !share.angularMomentum.allFinite())
-      in.fail(path, "its energy, momentum or angular momentum is beyond double precision "
-                    "(largest velocity component " +
-                        formatDouble(s.velocityInertial.cwiseAbs().maxCoeff()) +
-                        " m/s, largest position component " +
-                        formatDouble(s.positionInertial.cwiseAbs().maxCoeff()) + " m)");
-    energy += share.energy;
-    linearMomentum += share.linearMomentum;
-    angularMomentum += share.angularMomentum;
-    scene.bodies.push_back(std::move(body));
+  if (bodies.empty() && st.elements == 0)
+    in.fail("bodies", "is empty (a scene needs at least one body)");
+  list.setTolerance(scene.tolerance);
+  for (const Json& body : bodies) {  // those not read while parsing
+    if (st.error) break;
+    addBody(body);
   }
-  in.setBody("");
-  if (!std::isfinite(energy) || !linearMomentum.allFinite() || !angularMomentum.allFinite())
-    in.fail("bodies", "their total energy, momentum or angular momentum is beyond double precision");
+  // The sums only once every body is read (a body's own error comes before them).
+  list.checkTotals(scene.gravity, !st.error);
+  if (st.error) throw *st.error;
   return scene;
+}
+
+}  // namespace
+
+// The bodies are read one by one as the parser completes each element of the top-level
+// "bodies" array, and dropped from the document: a 10^6-body scene's whole document took
+// 1.8 GB, and building and freeing it was a third of the 13 s the scene took to read. Of the
+// top level, the bodies need only "tolerance" (revolution and mesh bodies' chains; their
+// totals, checked after, need "gravity"): a scene that gives it after bodies it may apply to
+// (a writer that sorts its keys puts "bodies" first), or "bodies" twice, is read again with
+// the whole document kept. Either way the errors are those of reading the top level first and
+// then each body in order.
+Scene parseScene(const std::string& text, const std::filesystem::path& file) {
+  return parseSceneText(text, file, true);
 }
 
 Scene readScene(const std::filesystem::path& file) {
@@ -869,6 +1001,10 @@ Scene readScene(const std::filesystem::path& file) {
   std::FILE* f = std::fopen(fileName.c_str(), "rb");
   if (!f) throw InputError(fileName, "", "", std::string("cannot open: ") + std::strerror(errno));
   std::string text;
+  // Grown in one step where the size is known (a 10^6-body scene is 240 MB, and growing it by
+  // doubling copied it about twice more).
+  if (const auto size = std::filesystem::file_size(file, ec); !ec && size <= kMaxSceneBytes)
+    text.reserve(static_cast<std::size_t>(size));
   char buffer[1 << 16];
   std::size_t n = 0;
   while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) {

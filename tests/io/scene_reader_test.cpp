@@ -7,7 +7,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
 #include <utility>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "geometry/revolution_profile.h"
@@ -364,6 +366,110 @@ TEST_F(SceneReader, TopLevelToleranceAppliesWhereABodySetsNone) {
   Json counted = scene;
   counted["bodies"][2]["geometry"]["spheres"] = 5;
   EXPECT_EQ(read(counted).bodies[2].sphereCount, 5);
+}
+
+// The bodies are read while the file is parsed, and read again with the whole document where
+// the scene's tolerance comes after bodies it may apply to (io/scene.cpp, parseScene): every
+// order of the top level's keys, and "bodies" given twice (the last one counts, as in the
+// document), read the same scene.
+TEST_F(SceneReader, EveryKeyOrderReadsTheSameScene) {
+  Json scene = scatter::testing::baseScene();
+  scene["tolerance"] = 1e-3;  // body 2's chain follows from it
+  scene["bodies"][2]["geometry"].erase("spheres");
+  scene["bodies"][2]["geometry"]["profile"] = {{-0.05, 0.0}, {-0.03, 0.01}, {0.03, 0.01}, {0.05, 0.0}};
+  // The scene's text with its top-level keys in `order` ("decoy": a first "bodies" of one body).
+  const auto text = [&](const std::vector<std::string>& order) {
+    std::string t = "{";
+    for (const std::string& key : order) {
+      if (t.size() > 1) t += ", ";
+      t += key == "decoy" ? R"("bodies": [{"name": "z", "geometry": {"type": "sphere", "radius": 1}, "mass": 1, "inertia": [1, 1, 1]}])"
+                          : Json(key).dump() + ": " + scene[key].dump();
+    }
+    return t + "}";
+  };
+  const std::vector<std::string> rest = {"name", "duration", "time_step", "restitution",
+                                         "output_interval"};
+  const auto with = [&](std::vector<std::string> before, std::vector<std::string> after) {
+    std::vector<std::string> order = rest;
+    order.insert(order.begin(), before.begin(), before.end());
+    order.insert(order.end(), after.begin(), after.end());
+    return readScene(write(text(order)));
+  };
+  const Scene reference = with({"gravity", "tolerance"}, {"bodies"});
+  ASSERT_EQ(reference.bodies.size(), 3u);
+  EXPECT_EQ(*reference.tolerance, 1e-3);
+  EXPECT_EQ(reference.gravity, Vec3(0, 0, -9.81));
+  EXPECT_GT(reference.bodies[2].sphereCount, 8);
+  const std::vector<std::pair<std::vector<std::string>, std::vector<std::string>>> orders = {
+      {{"bodies"}, {"gravity", "tolerance"}},        // tolerance after: read again
+      {{"tolerance", "bodies"}, {"gravity"}},        // gravity after: the totals wait for it
+      {{"decoy", "gravity"}, {"tolerance", "bodies"}},  // "bodies" twice
+      {{}, {"bodies", "tolerance", "gravity"}}};
+  for (const auto& [before, after] : orders) {
+    const Scene s = with(before, after);
+    SCOPED_TRACE(text(before) + " ... " + text(after));
+    EXPECT_EQ(s.gravity, reference.gravity);
+    EXPECT_EQ(s.tolerance, reference.tolerance);
+    ASSERT_EQ(s.bodies.size(), reference.bodies.size());
+    for (std::size_t i = 0; i < s.bodies.size(); ++i) {
+      const SceneBody &a = s.bodies[i], &b = reference.bodies[i];
+      EXPECT_EQ(a.name, b.name);
+      EXPECT_EQ(a.sphereCount, b.sphereCount);
+      EXPECT_EQ(a.shape->chain.x, b.shape->chain.x);
+      EXPECT_EQ(a.shape->chain.radius, b.shape->chain.radius);
+      EXPECT_EQ(a.mass.inertiaBody, b.mass.inertiaBody);
+      EXPECT_EQ(a.initial.positionInertial, b.initial.positionInertial);
+      EXPECT_EQ(a.initial.velocityInertial, b.initial.velocityInertial);
+    }
+  }
+}
+
+// With several defects, the one reported is the first that a reading of the top level and then
+// of each body in order meets (each body: its keys, its name against the others', its totals;
+// then the totals' sums), wherever "bodies" stands in the file.
+TEST_F(SceneReader, TheFirstDefectInReadingOrderIsReported) {
+  const std::string good = R"({"name": "g", "geometry": {"type": "sphere", "radius": 0.1}, "mass": 1, "inertia": [1, 1, 1]})";
+  const auto body = [&](const std::string& name, const std::string& extra) {
+    std::string b = good;
+    b.replace(b.find("\"g\""), 3, "\"" + name + "\"");
+    return b.substr(0, b.size() - 1) + extra + "}";
+  };
+  const auto expectKey = [&](const std::string& text, const std::string& key, const char* what) {
+    SCOPED_TRACE(what);
+    try {
+      readScene(write(text));
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.key(), key) << e.what();
+    }
+  };
+  const std::string badMass = body("b", R"(, "mass": -1)");  // a second "mass": the last counts
+  for (const bool bodiesFirst : {true, false}) {
+    const auto scene = [&](const std::string& bodies, const std::string& top) {
+      return bodiesFirst ? "{\"bodies\": [" + bodies + "], " + top + "}"
+                         : "{" + top + ", \"bodies\": [" + bodies + "]}";
+    };
+    const std::string top = R"("duration": 1, "time_step": 0.1)";
+    expectKey(scene(body("a", "") + ", " + badMass, R"("duration": -1, "time_step": 0.1)"),
+              "duration", "the top level before the bodies");
+    expectKey(scene(body("a", R"(, "velocity": [1e200, 0, 0])") + ", " + badMass, top),
+              "bodies[0]", "a body's totals before the next body's keys");
+    expectKey(scene(body("a", "") + ", " + body("a", ""), top), "bodies[1].name",
+              "a duplicate name");
+    // Two energies of 1e308 (finite) whose sum is not, and a bad body after them.
+    const std::string big = R"(, "mass": 2, "velocity": [1e154, 0, 0])";
+    expectKey(scene(body("a", big) + ", " + body("c", big) + ", " + badMass, top),
+              "bodies[2].mass", "a body's keys before the sums");
+    expectKey(scene(body("a", big) + ", " + body("c", big), top), "bodies", "the sums");
+  }
+  // A syntax error after a bad body is the parse error.
+  try {
+    readScene(write("{\"bodies\": [" + badMass + "], \"duration\": ]"));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 1"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("bodies[0].mass"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(SceneReader, AutoTakesTheChainWhileFewSpheresMeetTheToleranceElseTheCanal) {
