@@ -287,7 +287,12 @@ std::vector<Contact> CollisionService::findContacts(std::span<const BodyState> s
 void CollisionService::findContacts(std::span<const BodyState> states,
                                     std::vector<Contact>& contacts,
                                     HierarchyCounters* countersOut) const {
-  findContactsWith(states, countersOut, {}, contacts);
+  try {
+    findContactsWith(states, countersOut, {}, contacts);
+  } catch (...) {
+    contacts.clear();  // with threads, the last call's contacts until the join (see there)
+    throw;
+  }
 }
 
 void CollisionService::findContactsWith(std::span<const BodyState> states,
@@ -678,6 +683,16 @@ CollisionReport CollisionService::collide(std::span<BodyState> states) {
 }
 
 void CollisionService::collide(std::span<BodyState> states, CollisionReport& report) {
+  try {
+    collideInto(states, report);
+  } catch (...) {
+    report.contacts.clear();  // they and the impulses hold the last step's until replaced
+    report.impulses.clear();
+    throw;
+  }
+}
+
+void CollisionService::collideInto(std::span<BodyState> states, CollisionReport& report) {
   requireOneStatePerBody(states.size());  // before the report is touched
   // report.impulses keeps its length until the sort below writes all of it (growing it from
   // empty would first write every element once more).

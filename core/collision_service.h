@@ -159,7 +159,9 @@ class CollisionService {
   // service (several services may run at once).
   std::vector<Contact> findContacts(std::span<const BodyState> states,
                                     HierarchyCounters* counters = nullptr) const;
-  // The same into `contacts` (replaced), reusing its capacity.
+  // The same into `contacts` (replaced), reusing its capacity. If it throws (a crowd at one
+  // centre, CoincidentBodiesError; an allocation), `contacts` is left empty, not holding a
+  // previous call's contacts.
   void findContacts(std::span<const BodyState> states, std::vector<Contact>& contacts,
                     HierarchyCounters* counters = nullptr) const;
 
@@ -174,7 +176,11 @@ class CollisionService {
   // The same into `report` (replaced: every field is this call's), reusing its vectors'
   // capacity. For a host that steps many times: a fresh report's arrays are fresh memory, a
   // page fault per 4 kB on first touch, and at 10^6 spheres (30 MB of contacts) those faults
-  // took 20 of a step's 97 ms on the 2-core VM (docs/performance.md).
+  // took 20 of a step's 97 ms on the 2-core VM (docs/performance.md). If it throws, the
+  // report's contacts and impulses are left empty. A crowd at one centre
+  // (CoincidentBodiesError) is refused before any state is touched; an exception during the
+  // pair tests (an allocation failing) may leave the impulses of isolated contacts resolved
+  // before it in `states`.
   void collide(std::span<BodyState> states, CollisionReport& report);
 
   // Runs fn(begin, end) over the body ids [0, bodyCount()) in blocks, on the service's
@@ -208,6 +214,8 @@ class CollisionService {
   ThreadPool* stepPool() const;
   // fn(begin, end) over [0, bodyCount()) in the bounding-sphere pass's blocks, on `pool`.
   void forEachBodyBlock(ThreadPool* pool, const std::function<void(int, int)>& fn) const;
+  // collide() without its clean-up on an exception.
+  void collideInto(std::span<BodyState> states, CollisionReport& report);
   // findContacts into `contacts` (replaced; with threads its elements are overwritten in
   // place, see joinChunkContacts); for collide(), `resolving` is the same states,
   // writable: then each contact's ContactLever is kept in the scratch, and a contact between

@@ -286,9 +286,10 @@ TEST(CollisionThreads, IslandByIslandMatchesThePlainSweeps) {
 }
 
 // A crowd at one centre (CoincidentBodiesError, core/broadphase.h) is refused by collide()
-// and findContacts() on one thread or two with the same error, before a state or the report's
-// contacts are touched, and on every call (no list is kept from the refused build); once the
-// crowd is spread out, the same service gives a fresh service's report, bit for bit.
+// and findContacts() on one thread or two with the same error, before a state is touched, and
+// on every call (no list is kept from the refused build); a report or contact list that held a
+// step is left empty; once the crowd is spread out, the same service gives a fresh service's
+// report, bit for bit.
 TEST(CollisionThreads, ACrowdAtOneCentreIsRefusedUntouched) {
   const Scene spread = mixedScene(5107, 3000, 1);
   Scene crowded = spread;
@@ -297,9 +298,15 @@ TEST(CollisionThreads, ACrowdAtOneCentreIsRefusedUntouched) {
   for (int threads : {1, 2}) {
     SCOPED_TRACE(threads);
     CollisionService service = serviceFor(crowded, threads);
+    // A report and a contact list that hold a step of the spread scene: emptied by the error.
+    CollisionReport report;
+    std::vector<BodyState> before = spread.states;
+    service.collide(before, report);
+    ASSERT_FALSE(report.contacts.empty());
+    ASSERT_FALSE(report.impulses.empty());
+    std::vector<Contact> contacts = report.contacts;
     for (int call = 0; call < 2; ++call) {
       std::vector<BodyState> states = crowded.states;
-      CollisionReport report;
       try {
         service.collide(states, report);
         ADD_FAILURE() << "the crowd was not refused";
@@ -310,9 +317,12 @@ TEST(CollisionThreads, ACrowdAtOneCentreIsRefusedUntouched) {
         EXPECT_EQ(e.center, Vec3(0.1, 0.2, 0.3));
       }
       EXPECT_TRUE(report.contacts.empty());
+      EXPECT_TRUE(report.impulses.empty());
       for (std::size_t i = 0; i < states.size(); ++i)
         ASSERT_TRUE(sameState(states[i], crowded.states[i])) << "body " << i;
       EXPECT_THROW(service.findContacts(states), CoincidentBodiesError);
+      EXPECT_THROW(service.findContacts(states, contacts), CoincidentBodiesError);
+      EXPECT_TRUE(contacts.empty());
     }
     std::vector<BodyState> a = spread.states, b = spread.states;
     CollisionService fresh = serviceFor(spread, threads);
