@@ -32,8 +32,9 @@ constexpr double kUnitQuaternionTolerance = 1e-9;
 constexpr double kMaxSteps = 1e10;
 
 // A scene of 10^6 sphere bodies is 176-240 MB of JSON; it reads in about 8 s and 0.8 GB (the
-// text and the bodies: each body's document is dropped once read). A file much bigger than that is most likely the wrong file (or a device that never
-// ends), and reading it whole would be the hang the contract forbids. (The cap was 64 MiB,
+// text and the bodies: each body's document is dropped once read). A file much bigger than
+// that is most likely the wrong file (or a device that never ends), and reading it whole would
+// be the hang the contract forbids. (The cap was 64 MiB,
 // which kept 10^6-body scenes, issue 5's scale, from the command line.)
 constexpr std::size_t kMaxSceneBytes = std::size_t{512} << 20;
 
@@ -847,8 +848,10 @@ class BodyList {
       linearMomentum += share.linearMomentum;
       angularMomentum += share.angularMomentum;
     }
-    if (sums && (!std::isfinite(energy) || !linearMomentum.allFinite() || !angularMomentum.allFinite()))
-      in_.fail("bodies", "their total energy, momentum or angular momentum is beyond double precision");
+    if (sums &&
+        (!std::isfinite(energy) || !linearMomentum.allFinite() || !angularMomentum.allFinite()))
+      in_.fail("bodies",
+               "their total energy, momentum or angular momentum is beyond double precision");
   }
 
  private:

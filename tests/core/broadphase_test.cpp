@@ -188,7 +188,8 @@ TEST(GridBroadphase, RefusesACrowdAtOneCentre) {
   for (const bool sparse : {false, true}) {
     SCOPED_TRACE(sparse ? "hashed" : "dense");
     Random rng(5005);
-    const Scene spread = randomScene(rng, 1000, sparse ? 20.0 : 0.9, 0.04, 0.06, Vec3::Zero(), false);
+    const Scene spread =
+        randomScene(rng, 1000, sparse ? 20.0 : 0.9, 0.04, 0.06, Vec3::Zero(), false);
     BroadphaseStats stats;
     GridBroadphase().pairs(spread.centers, spread.radii, &stats);
     ASSERT_EQ(stats.dense, !sparse);

@@ -376,14 +376,16 @@ TEST_F(SceneReader, EveryKeyOrderReadsTheSameScene) {
   Json scene = scatter::testing::baseScene();
   scene["tolerance"] = 1e-3;  // body 2's chain follows from it
   scene["bodies"][2]["geometry"].erase("spheres");
-  scene["bodies"][2]["geometry"]["profile"] = {{-0.05, 0.0}, {-0.03, 0.01}, {0.03, 0.01}, {0.05, 0.0}};
+  scene["bodies"][2]["geometry"]["profile"] = {
+      {-0.05, 0.0}, {-0.03, 0.01}, {0.03, 0.01}, {0.05, 0.0}};
   // The scene's text with its top-level keys in `order` ("decoy": a first "bodies" of one body).
+  const std::string decoy = R"("bodies": [{"name": "z", "geometry": {"type": "sphere",)"
+                            R"( "radius": 1}, "mass": 1, "inertia": [1, 1, 1]}])";
   const auto text = [&](const std::vector<std::string>& order) {
     std::string t = "{";
     for (const std::string& key : order) {
       if (t.size() > 1) t += ", ";
-      t += key == "decoy" ? R"("bodies": [{"name": "z", "geometry": {"type": "sphere", "radius": 1}, "mass": 1, "inertia": [1, 1, 1]}])"
-                          : Json(key).dump() + ": " + scene[key].dump();
+      t += key == "decoy" ? decoy : Json(key).dump() + ": " + scene[key].dump();
     }
     return t + "}";
   };
@@ -428,7 +430,8 @@ TEST_F(SceneReader, EveryKeyOrderReadsTheSameScene) {
 // of each body in order meets (each body: its keys, its name against the others', its totals;
 // then the totals' sums), wherever "bodies" stands in the file.
 TEST_F(SceneReader, TheFirstDefectInReadingOrderIsReported) {
-  const std::string good = R"({"name": "g", "geometry": {"type": "sphere", "radius": 0.1}, "mass": 1, "inertia": [1, 1, 1]})";
+  const std::string good = R"({"name": "g", "geometry": {"type": "sphere", "radius": 0.1},)"
+                           R"( "mass": 1, "inertia": [1, 1, 1]})";
   const auto body = [&](const std::string& name, const std::string& extra) {
     std::string b = good;
     b.replace(b.find("\"g\""), 3, "\"" + name + "\"");
