@@ -55,7 +55,30 @@ std::string coincidentMessage(int count, BodyId firstBody, BodyId secondBody, co
   return text;
 }
 
+std::string crowdedMessage(double testedPairs, int bodies, int fullest, const Vec3& c,
+                           double cellSize) {
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "%d bodies crowd together: the grid would test %.3g pairs of them, more than "
+                "%.0f a body (the fullest cell, %.3g m across around (%.17g, %.17g, %.17g), "
+                "holds %d); bodies that do not pass through one another are never that crowded "
+                "(are the positions in metres?)",
+                bodies, testedPairs, kMaxTestedPairsPerBody, cellSize, c.x(), c.y(), c.z(),
+                fullest);
+  return text;
+}
+
 }  // namespace
+
+CrowdedSceneError::CrowdedSceneError(double testedPairs_, int bodies_, int fullestCellBodies_,
+                                     const Vec3& fullestCellCenter_, double cellSize_)
+    : std::runtime_error(crowdedMessage(testedPairs_, bodies_, fullestCellBodies_,
+                                        fullestCellCenter_, cellSize_)),
+      testedPairs(testedPairs_),
+      bodies(bodies_),
+      fullestCellBodies(fullestCellBodies_),
+      fullestCellCenter(fullestCellCenter_),
+      cellSize(cellSize_) {}
 
 CoincidentBodiesError::CoincidentBodiesError(int count_, BodyId firstBody_, BodyId secondBody_,
                                              const Vec3& center_)
@@ -218,6 +241,7 @@ void GridBroadphase::build(CenterArray centers, RadiusArray radii, ThreadPool* p
       for (const Cell& c : table_) cells += c.first >= 0;
     }
     refuseCoincidentCrowds();
+    refuseCrowdedScene();
     normalChunks_ = (normalCount + kBodiesPerChunk - 1) / kBodiesPerChunk;
   }
   if (stats) {
@@ -258,10 +282,8 @@ void GridBroadphase::refuseCoincidentCrowds() {
         while (end < cell.size() && cell[end].x == cell[r].x && cell[end].y == cell[r].y &&
                cell[end].z == cell[r].z)
           ++end;
-        if (end - r >= static_cast<std::size_t>(kMaxCoincidentBodies)) {
-          // The run is sorted by id within one centre.
-          normalChunks_ = 0;
-          large_.clear();
+        if (end - r >= static_cast<std::size_t>(kMaxCoincidentBodies)) {  // sorted by id
+          dropChunks();
           throw CoincidentBodiesError(static_cast<int>(end - r), cell[r].id, cell[r + 1].id,
                                       Vec3(cell[r].x, cell[r].y, cell[r].z));
         }
@@ -270,6 +292,68 @@ void GridBroadphase::refuseCoincidentCrowds() {
     }
     p = last;
   }
+}
+
+void GridBroadphase::dropChunks() {
+  normalChunks_ = 0;
+  large_.clear();
+}
+
+// The pairs the chunks would test (see CrowdedSceneError), cell by cell: a cell of k bodies
+// tests k (k - 1) / 2 among them and k times the bodies of its 13 forward neighbours. Cells
+// under kMaxCoincidentBodies bodies test at most 31.5 + 13 x 63 = 850 pairs a body, within
+// the bound, so a scene without a fuller cell is not looked into.
+void GridBroadphase::refuseCrowdedScene() {
+  if (largestCell_ < kMaxCoincidentBodies) return;
+  const int normalCount = static_cast<int>(sortedId_.size());
+  const std::int64_t row = dims_[0], layer = dims_[0] * dims_[1];
+  const int* start = cellStart_.data();
+  double tested = 0.0;  // exact: integers far below 2^53
+  int fullest = 0, fullestAt = 0;
+  for (int p = 0; p < normalCount;) {
+    const int c = sortedCell_[p];
+    int last = p + 1;
+    while (last < normalCount && sortedCell_[last] == c) ++last;
+    const double k = last - p;
+    double forward = 0.0;
+    if (dense_) {
+      // The scan's runs (chunkCandidates): the next cell on the row, then three runs of three.
+      forward = start[c + 2] - start[c + 1];
+      for (const std::int64_t r : {c - 1 + row, c - 1 - row + layer, c - 1 + layer,
+                                   c - 1 + row + layer})
+        forward += start[r + 3] - start[r];
+    } else {
+      const Cell& own = table_[c];
+      const auto add = [&](std::int64_t dx, std::int64_t dy, std::int64_t dz) {
+        const int s = findCell(own.x + dx, own.y + dy, own.z + dz);
+        if (s >= 0) forward += table_[s].count;
+      };
+      add(1, 0, 0);
+      for (std::int64_t dx = -1; dx <= 1; ++dx) add(dx, 1, 0);
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dx = -1; dx <= 1; ++dx) add(dx, dy, 1);
+    }
+    tested += k * (k - 1.0) / 2.0 + k * forward;
+    if (last - p > fullest) {
+      fullest = last - p;
+      fullestAt = p;
+    }
+    p = last;
+  }
+  if (tested <= std::max(kMinTestedPairsRefused, kMaxTestedPairsPerBody * normalCount)) return;
+  // The fullest cell's centre, from its coordinates (dense: offset by the layer of empty
+  // cells around the grid).
+  const int c = sortedCell_[fullestAt];
+  Vec3 cell;
+  if (dense_)
+    cell = Vec3(static_cast<double>(c % row - 1), static_cast<double>((c / row) % dims_[1] - 1),
+                static_cast<double>(c / layer - 1));
+  else
+    cell = Vec3(static_cast<double>(table_[c].x), static_cast<double>(table_[c].y),
+                static_cast<double>(table_[c].z));
+  const Vec3 center = Vec3(lo_[0], lo_[1], lo_[2]) + (cell + Vec3::Constant(0.5)) * h_;
+  dropChunks();
+  throw CrowdedSceneError(tested, normalCount, fullest, center, h_);
 }
 
 // Counting sort of the normal bodies into the cell array. In parallel the counts and slots are
@@ -376,9 +460,13 @@ double GridBroadphase::buildDense(ThreadPool* pool) {
       while (p < blockEnd) {
         int last = p + 1;
         while (last < normalCount && sortedCell_[last] == sortedCell_[p]) ++last;
-        for (int q = p + 1; q < last; ++q)
-          for (int t = q; t > p && sortedId_[t - 1] > sortedId_[t]; --t)
-            std::swap(sortedId_[t - 1], sortedId_[t]);
+        if (last - p > 32) {  // a crowded cell: insertion sort would be quadratic
+          std::sort(sortedId_.begin() + p, sortedId_.begin() + last);
+        } else {
+          for (int q = p + 1; q < last; ++q)
+            for (int t = q; t > p && sortedId_[t - 1] > sortedId_[t]; --t)
+              std::swap(sortedId_[t - 1], sortedId_[t]);
+        }
         p = last;
       }
     });

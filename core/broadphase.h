@@ -154,11 +154,37 @@ class CoincidentBodiesError : public std::runtime_error {
   Vec3 center;
 };
 
+// A scene so crowded that the grid would test more than kMaxTestedPairsPerBody pairs a body
+// (and more than kMinTestedPairsRefused in all) among bodies that are not 'large': the pairs
+// one of the bodies tests are the rest of its cell and the 13 forward cells around it, and
+// their sum is known from the cells' counts before a pair is listed. Bodies that do not pass
+// through one another are not that crowded: equal spheres test about 1-2 a body, rods ten
+// times as long as they are thick, packed side by side, about 1,300 (their bounding spheres
+// hold a hundred in a cell). A scene given in millimetres as metres, or with its positions
+// scaled down, is: 72,200 spheres shrunk 1,000 times would list 2.6e9 pairs (21 GB) before
+// their 10^9 contacts. Refused when the grid is built (CrowdedSceneError).
+inline constexpr double kMaxTestedPairsPerBody = 4096.0;
+inline constexpr double kMinTestedPairsRefused = 0x1p24;
+
+// Thrown by GridBroadphase::build for such a scene: how many pairs the grid would test, among
+// how many bodies, and the fullest cell (the first in cell order): its bodies, its centre
+// (inertial, m) and its side (m).
+class CrowdedSceneError : public std::runtime_error {
+ public:
+  CrowdedSceneError(double testedPairs, int bodies, int fullestCellBodies,
+                    const Vec3& fullestCellCenter, double cellSize);
+  double testedPairs;
+  int bodies, fullestCellBodies;
+  Vec3 fullestCellCenter;
+  double cellSize;
+};
+
 class GridBroadphase {
  public:
   // Builds the grid of `centers` and `radii` (same length), on the pool's threads if one is
   // given. Scratch buffers are reused between builds; a build is independent of the previous.
-  // Throws CoincidentBodiesError (see above); the grid then holds no chunks.
+  // Throws CoincidentBodiesError or CrowdedSceneError (see above); the grid then holds no
+  // chunks.
   void build(CenterArray centers, RadiusArray radii, ThreadPool* pool = nullptr,
              BroadphaseStats* stats = nullptr);
   // After build(): the candidates fall into chunkCount() chunks; chunkCandidates(k, out)
@@ -189,6 +215,8 @@ class GridBroadphase {
   void buildHashed();
   BodyPair* scanRange(int first, int last, const SortedSphere& sa, int a, BodyPair* slot) const;
   void refuseCoincidentCrowds();
+  void refuseCrowdedScene();
+  void dropChunks();  // before a refusal: no chunk is handed out
 
   // The input of the last build (spans: the caller keeps them alive until the chunks are done).
   CenterArray centers_;

@@ -79,8 +79,9 @@ void reportWarnings(const io::Scene& scene, const std::string& sceneFile, const 
          " body steps less accurate); use a smaller time_step");
 }
 
-// A crowd of bodies at one place (core/broadphase.h) is the scene's fault: it is reported as
-// bad input, at the first body of the crowd, as the scene reader reports a bad key.
+// A crowd of bodies at one place, or a scene crowded beyond any physical packing
+// (core/broadphase.h), is the scene's fault: it is reported as bad input, at the first body
+// of the crowd or at `bodies`, as the scene reader reports a bad key.
 int reportCoincidentBodies(const io::Scene& scene, const std::string& sceneFile,
                            const CoincidentBodiesError& e) {
   const auto nameOf = [&](BodyId id) {
@@ -95,6 +96,12 @@ int reportCoincidentBodies(const io::Scene& scene, const std::string& sceneFile,
           ", " + io::formatDouble(e.center.y()) + ", " + io::formatDouble(e.center.z()) +
           "): every pair of them would be a contact. Bodies must not lie on top of one another "
           "(a body without \"position\" is at the origin)");
+  reportError(error.what());
+  return kExitBadInput;
+}
+
+int reportCrowdedScene(const std::string& sceneFile, const CrowdedSceneError& e) {
+  const io::InputError error(sceneFile, "bodies", "", e.what());
   reportError(error.what());
   return kExitBadInput;
 }
@@ -154,6 +161,9 @@ int simulate(const SimulateOptions& options) {
   } catch (const CoincidentBodiesError& e) {
     progress.finish();
     return reportCoincidentBodies(scene, options.scene, e);
+  } catch (const CrowdedSceneError& e) {
+    progress.finish();
+    return reportCrowdedScene(options.scene, e);
   } catch (const SimulationError& e) {
     progress.finish();
     const std::string body = e.body >= 0 && e.body < static_cast<int>(scene.bodies.size())
@@ -183,6 +193,8 @@ int collide(const CollideOptions& options) {
     report = service.collide();
   } catch (const CoincidentBodiesError& e) {
     return reportCoincidentBodies(scene, options.scene, e);
+  } catch (const CrowdedSceneError& e) {
+    return reportCrowdedScene(options.scene, e);
   }
   for (std::size_t i = 0; i < service.states().size(); ++i) {
     const BodyState& s = service.states()[i];

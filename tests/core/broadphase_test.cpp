@@ -238,6 +238,65 @@ TEST(GridBroadphase, RefusesACrowdAtOneCentre) {
   EXPECT_EQ(e->secondBody, 2);
 }
 
+// A scene crowded beyond any packing (CrowdedSceneError): 20,000 spheres of 1 cm at distinct
+// centres within a millimetre, one cell, would test 20,000 x 19,999 / 2 pairs. Refused before
+// a pair is listed, with the count, the bodies and the fullest cell, from the dense grid or
+// the hash table (one far body), on one thread or two. Not refused: 5,000 in one cell (under
+// the floor of 2^24 pairs) and a bundle of 16,000 rods' bounding spheres packed side by side
+// (radius 0.15 m, 3 cm apart across, 30 cm along: a hundred in a cell), which tests about
+// 1,300 pairs a body.
+TEST(GridBroadphase, RefusesASceneCrowdedBeyondAnyPacking) {
+  ThreadPool pool(2);
+  Random rng(5007);
+  const auto crowd = [&](int count, bool farBody) {
+    Scene s;
+    for (int i = 0; i < count; ++i) {
+      s.centers.push_back(Vec3(2.0, 3.0, 4.0) + rng.inBox(5e-4));
+      s.radii.push_back(0.01);
+    }
+    if (farBody) {
+      s.centers.push_back(Vec3(1e4, -1e4, 5e3));
+      s.radii.push_back(0.01);
+    }
+    return s;
+  };
+  for (const bool farBody : {false, true}) {
+    SCOPED_TRACE(farBody ? "hashed" : "dense");
+    BroadphaseStats stats;
+    GridBroadphase().build(crowd(50, farBody).centers, crowd(50, farBody).radii, nullptr, &stats);
+    EXPECT_EQ(stats.dense, !farBody);
+    const Scene s = crowd(20000, farBody);
+    for (ThreadPool* p : {static_cast<ThreadPool*>(nullptr), &pool}) {
+      GridBroadphase grid;
+      try {
+        grid.build(s.centers, s.radii, p);
+        ADD_FAILURE() << "not refused";
+      } catch (const CrowdedSceneError& e) {
+        EXPECT_EQ(e.testedPairs, 20000.0 * 19999.0 / 2.0);
+        EXPECT_EQ(e.bodies, static_cast<int>(s.centers.size()));
+        // The hash table's cells start at the far body's corner: the crowd may straddle two.
+        if (farBody)
+          EXPECT_GE(e.fullestCellBodies, 10000);
+        else
+          EXPECT_EQ(e.fullestCellBodies, 20000);
+        EXPECT_GE(e.cellSize, 0.02);
+        EXPECT_LT((e.fullestCellCenter - Vec3(2.0, 3.0, 4.0)).cwiseAbs().maxCoeff(), e.cellSize);
+        EXPECT_NE(std::string(e.what()).find("are the positions in metres?"), std::string::npos);
+      }
+      EXPECT_EQ(grid.chunkCount(), 0);
+    }
+  }
+  EXPECT_NO_THROW(GridBroadphase().build(crowd(5000, false).centers, crowd(5000, false).radii));
+  Scene bundle;
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j)
+      for (int k = 0; k < 10; ++k) {
+        bundle.centers.push_back(Vec3(0.03 * i, 0.03 * j, 0.3 * k));
+        bundle.radii.push_back(0.15);
+      }
+  EXPECT_NO_THROW(GridBroadphase().build(bundle.centers, bundle.radii, &pool));
+}
+
 // The service with the broadphase on and off: the same contacts, bit for bit, over scenes of
 // random rods and spheres (some far from the origin).
 bool sameBits(const double* a, const double* b, int n) {
