@@ -1,9 +1,11 @@
 #include "core/collision_service.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <type_traits>
@@ -133,6 +135,20 @@ struct CollisionService::Scratch {
   }
 };
 
+TooManyContactsError::TooManyContactsError(std::int64_t contactsFound_, int bodies_, double bound_)
+    : std::runtime_error([&] {
+        char text[320];
+        std::snprintf(text, sizeof text,
+                      "%d bodies made more than %.0f contacts in one step (%lld found before "
+                      "the pair tests stopped): bodies that do not pass through one another "
+                      "make about 6 a body at most (are bodies placed inside one another?)",
+                      bodies_, bound_, static_cast<long long>(contactsFound_));
+        return std::string(text);
+      }()),
+      contactsFound(contactsFound_),
+      bodies(bodies_),
+      bound(bound_) {}
+
 HierarchyCounters& HierarchyCounters::operator+=(const HierarchyCounters& o) {
   for (auto [mine, theirs] :
        {std::pair{&broadphase, &o.broadphase}, std::pair{&relativeDistance, &o.relativeDistance},
@@ -151,6 +167,8 @@ CollisionService::CollisionService(CollisionSettings settings) : settings_(setti
     throw std::invalid_argument("workerSpinMicroseconds must be >= 0");
   if (!(settings_.pairListSkin >= 0.0 && std::isfinite(settings_.pairListSkin)))
     throw std::invalid_argument("pairListSkin must be finite and >= 0");
+  if (!(settings_.contactsPerBodyRefused > 0.0) || !(settings_.contactsRefusedAtLeast > 0.0))
+    throw std::invalid_argument("contactsPerBodyRefused and contactsRefusedAtLeast must be > 0");
   setThreads(settings_.threads);
 }
 
@@ -432,6 +450,12 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
   }
   const bool spheresOnly = centredSpheresOnly();
   const bool orientationInBatches = on.orientationTest && orientationTestInBatches();
+  // The contacts so far, chunk by chunk, against the bound of TooManyContactsError: whether
+  // it is passed is a function of the input (the total only grows), which chunks ran before
+  // it was noticed is not, and only the error's count of those says so.
+  const double contactBound = std::max(settings_.contactsRefusedAtLeast,
+                                       settings_.contactsPerBodyRefused * n);
+  std::atomic<std::int64_t> contactsSoFar{0};
   // A near pair's bodies, as pass 2 reads them.
   struct PairBodies {
     int i, j;
@@ -451,6 +475,8 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
     chunk.clustered.clear();
     chunk.sweeps = 0;
     chunk.limitReached = false;
+    chunk.contactCount = 0;
+    if (static_cast<double>(contactsSoFar.load(std::memory_order_relaxed)) > contactBound) return;
     HierarchyCounters& counters = chunk.counters;
     const std::span<const BodyPair> near = chunk.near;
     // bodyA runs in order, bodyB is anywhere in memory: the states of a pair a few ahead are
@@ -590,7 +616,10 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
     else
       onePairAtATime();
     chunk.contactCount = static_cast<int>(found.size() - chunkBegin);
+    contactsSoFar.fetch_add(chunk.contactCount, std::memory_order_relaxed);
   });
+  if (static_cast<double>(contactsSoFar.load()) > contactBound)
+    throw TooManyContactsError(contactsSoFar.load(), n, contactBound);
 
   HierarchyCounters counters;  // integers: any order of summing gives the same
   std::size_t contactCount = 0;

@@ -13,6 +13,7 @@
 #include <functional>
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -94,6 +95,10 @@ struct CollisionSettings {
   // The contacts are the same for any value (the candidates are), only the cost differs.
   double pairListSkin = 0.5;
   OrientationTestForm orientationTestForm = OrientationTestForm::kAuto;
+  // The bound of TooManyContactsError: max(contactsRefusedAtLeast, contactsPerBodyRefused x
+  // bodies) contacts in one step. Positive (infinity: no bound).
+  double contactsPerBodyRefused = 32.0;
+  double contactsRefusedAtLeast = 0x1p20;
 };
 
 // Past this many clustered contacts (contacts of bodies in more than one near pair) a step
@@ -103,6 +108,20 @@ struct CollisionSettings {
 // spheres on one thread: 9,100 clustered contacts, 0.3 ms a step less). The same results
 // either way.
 inline constexpr std::size_t kIslandSweepsAbove = 16384;
+
+// More contacts in one step than bodies that do not pass through one another make: packed
+// equal spheres make 6 a body at most (12 neighbours each), jammed chains about the same. A
+// crowd of bodies inside one another makes one for every pair: 6,000 spheres within a
+// micrometre make 1.8e7, each with its lever and impulses (about 700 bytes). Past the bound
+// (CollisionSettings::contactsPerBodyRefused, contactsRefusedAtLeast: 32 a body, at least
+// 2^20), pass 2 stops taking new chunks and the step is refused before the resolution.
+class TooManyContactsError : public std::runtime_error {
+ public:
+  TooManyContactsError(std::int64_t contactsFound, int bodies, double bound);
+  std::int64_t contactsFound;  // by the chunks that ran: more than `bound`
+  int bodies;
+  double bound;
+};
 
 struct CollisionReport {
   std::vector<Contact> contacts;         // every contact found, in resolution order

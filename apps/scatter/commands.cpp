@@ -100,7 +100,8 @@ int reportCoincidentBodies(const io::Scene& scene, const std::string& sceneFile,
   return kExitBadInput;
 }
 
-int reportCrowdedScene(const std::string& sceneFile, const CrowdedSceneError& e) {
+template <class Crowded>  // CrowdedSceneError or TooManyContactsError
+int reportCrowdedScene(const std::string& sceneFile, const Crowded& e) {
   const io::InputError error(sceneFile, "bodies", "", e.what());
   reportError(error.what());
   return kExitBadInput;
@@ -164,6 +165,9 @@ int simulate(const SimulateOptions& options) {
   } catch (const CrowdedSceneError& e) {
     progress.finish();
     return reportCrowdedScene(options.scene, e);
+  } catch (const TooManyContactsError& e) {
+    progress.finish();
+    return reportCrowdedScene(options.scene, e);
   } catch (const SimulationError& e) {
     progress.finish();
     const std::string body = e.body >= 0 && e.body < static_cast<int>(scene.bodies.size())
@@ -194,6 +198,8 @@ int collide(const CollideOptions& options) {
   } catch (const CoincidentBodiesError& e) {
     return reportCoincidentBodies(scene, options.scene, e);
   } catch (const CrowdedSceneError& e) {
+    return reportCrowdedScene(options.scene, e);
+  } catch (const TooManyContactsError& e) {
     return reportCrowdedScene(options.scene, e);
   }
   for (std::size_t i = 0; i < service.states().size(); ++i) {

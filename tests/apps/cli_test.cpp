@@ -195,6 +195,34 @@ TEST_F(Cli, ASceneCrowdedBeyondAnyPackingExitsTwo) {
   }
 }
 
+// Bodies inside one another, at distinct centres and too few to crowd the grid: 1,500
+// spheres of 1 cm within a micrometre would make 1.1e6 contacts, past the bound of 2^20.
+// Both commands refuse the scene as bad input, naming the file and `bodies`.
+TEST_F(Cli, MoreContactsThanAnyPackingExitTwo) {
+  Json scene = {{"duration", 0.001}, {"time_step", 1e-4}, {"bodies", Json::array()}};
+  for (int i = 0; i < 1500; ++i)
+    scene["bodies"].push_back({{"name", "s" + std::to_string(i)},
+                               {"geometry", {{"type", "sphere"}, {"radius", 0.01}}},
+                               {"mass", 0.01},
+                               {"inertia", {4e-7, 4e-7, 4e-7}},
+                               {"position", {1e-6 * ((i * 37) % 1000) / 1000.0,
+                                             1e-6 * ((i * 91) % 1000) / 1000.0,
+                                             1e-6 * ((i * 53) % 997) / 997.0}}});
+  const fs::path file = write("inside.json", scene.dump());
+  const fs::path out = dir_ / "out";
+  for (const bool simulating : {true, false}) {
+    SCOPED_TRACE(simulating ? "simulate" : "collide");
+    const Outcome r = simulating ? simulate(file, out) : scatter("collide " + quote(file));
+    EXPECT_EQ(r.status, 2) << r.err;
+    expectOneLine(r);
+    for (const std::string& part : {file.string() + ": bodies: ", std::string("1500 bodies"),
+                                    std::string("placed inside one another")})
+      EXPECT_NE(r.err.find(part), std::string::npos) << part << " in " << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 TEST_F(Cli, MissingAndUnreadableFilesExitTwo) {
   const Outcome missing = scatter("collide " + quote(dir_ / "none.json"));
   EXPECT_EQ(missing.status, 2);

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <cstring>
 #include <stdexcept>
@@ -330,6 +331,50 @@ TEST(CollisionThreads, ACrowdAtOneCentreIsRefusedUntouched) {
     ASSERT_GT(expected.contacts.size(), 50u);
     expectSameReport(service.collide(a), expected);
   }
+}
+
+// A crowd of bodies inside one another, at distinct centres (no CoincidentBodiesError) and
+// too few to crowd the grid: 300 spheres within a micrometre make 44,850 contacts. Past the
+// bound (here max(1,000, 0.1 a body)) the step is refused with TooManyContactsError on one
+// thread or two, and the report is left empty; under the default bound (32 a body, at least
+// 2^20) the same step runs and finds every pair.
+TEST(CollisionThreads, MoreContactsThanAnyPackingAreRefused) {
+  Scene scene = mixedScene(5108, 3000, 1);
+  Random rng(5109);
+  for (int k = 0; k < 300; ++k)  // centred spheres (i % 3 == 0)
+    scene.states[30 + 3 * k].positionInertial = Vec3(0.1, 0.2, 0.3) + rng.inBox(5e-7);
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE(threads);
+    CollisionService strict = serviceFor(scene, threads);
+    CollisionSettings settings = strict.settings();
+    settings.contactsRefusedAtLeast = 1000;
+    settings.contactsPerBodyRefused = 0.1;
+    strict = CollisionService(settings);
+    for (std::size_t i = 0; i < scene.states.size(); ++i)
+      strict.addBody(scene.shapes[i], scene.masses[i]);
+    std::vector<BodyState> states = scene.states;
+    CollisionReport report;
+    try {
+      strict.collide(states, report);
+      ADD_FAILURE() << "not refused";
+    } catch (const TooManyContactsError& e) {
+      EXPECT_EQ(e.bodies, 3000);
+      EXPECT_EQ(e.bound, 1000.0);
+      EXPECT_GT(e.contactsFound, 1000);
+      EXPECT_LT(e.contactsFound, 44850);  // the pair tests stopped
+    }
+    EXPECT_TRUE(report.contacts.empty());
+    EXPECT_TRUE(report.impulses.empty());
+    CollisionService plain = serviceFor(scene, threads);
+    states = scene.states;
+    EXPECT_GE(plain.collide(states).contacts.size(), 44850u);
+  }
+  CollisionSettings bad;
+  bad.contactsPerBodyRefused = 0.0;
+  EXPECT_THROW(CollisionService{bad}, std::invalid_argument);
+  bad.contactsPerBodyRefused = 32.0;
+  bad.contactsRefusedAtLeast = std::nan("");
+  EXPECT_THROW(CollisionService{bad}, std::invalid_argument);
 }
 
 TEST(ThreadPool, RunsEveryTaskOnceAndRethrowsTheLowestFailure) {
