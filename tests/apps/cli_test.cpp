@@ -10,8 +10,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -102,6 +104,7 @@ class Cli : public ::testing::Test {
     return scatter("simulate " + quote(scene) + " --out " + quote(out) + " " + extra);
   }
   Json summary(const fs::path& out) { return Json::parse(slurp(out / "summary.json")); }
+  void expectBothRefuse(const fs::path& file, const std::vector<std::string>& parts);
 
   fs::path dir_;
 };
@@ -137,90 +140,71 @@ TEST_F(Cli, EveryBadInputRuleExitsTwoWithOneLineAndWritesNothing) {
     EXPECT_EQ(entry.path().extension(), ".json") << entry.path();
 }
 
-// Bodies left on top of one another (here 100 spheres given no position, so all at the
-// origin, beside one placed body) would make every pair of them a contact: both commands
-// refuse the scene as bad input at once, naming the file, the crowd's first body at its
-// position and a second one, and write nothing.
-TEST_F(Cli, ACrowdOfBodiesAtOnePlaceExitsTwo) {
+// A scene of `count` spheres of 1 cm: body i named "s<i>", at position(i) if that has a value.
+Json sphereScene(int count, const std::function<std::optional<Json>(int)>& position) {
   Json scene = {{"duration", 0.001}, {"time_step", 1e-4}, {"bodies", Json::array()}};
-  for (int i = 0; i < 101; ++i) {
-    Json body = {{"name", i == 0 ? std::string("placed") : "s" + std::to_string(i)},
+  for (int i = 0; i < count; ++i) {
+    Json body = {{"name", "s" + std::to_string(i)},
                  {"geometry", {{"type", "sphere"}, {"radius", 0.01}}},
                  {"mass", 0.01},
                  {"inertia", {4e-7, 4e-7, 4e-7}}};
-    if (i == 0) body["position"] = {5, 0, 0};
+    if (const std::optional<Json> p = position(i)) body["position"] = *p;
     scene["bodies"].push_back(body);
   }
-  const fs::path file = write("crowd.json", scene.dump());
+  return scene;
+}
+
+// Both commands refuse `file` as bad input: exit 2, one line on stderr holding every one of
+// `parts`, nothing on standard output and no --out directory.
+void Cli::expectBothRefuse(const fs::path& file, const std::vector<std::string>& parts) {
   const fs::path out = dir_ / "out";
   for (const bool simulating : {true, false}) {
     SCOPED_TRACE(simulating ? "simulate" : "collide");
     const Outcome r = simulating ? simulate(file, out) : scatter("collide " + quote(file));
     EXPECT_EQ(r.status, 2) << r.err;
     expectOneLine(r);
-    for (const std::string& part : {file.string(), std::string("bodies[1].position"),
-                                    std::string("\"s1\""), std::string("\"s2\""),
-                                    std::string("100 bodies")})
+    for (const std::string& part : parts)
       EXPECT_NE(r.err.find(part), std::string::npos) << part << " in " << r.err;
     EXPECT_TRUE(r.out.empty()) << r.out;
     EXPECT_FALSE(fs::exists(out));
   }
 }
 
+// Bodies left on top of one another (here 100 spheres given no position, so all at the
+// origin, beside one placed body) would make every pair of them a contact: refused at once,
+// naming the crowd's first body at its position and a second one.
+TEST_F(Cli, ACrowdOfBodiesAtOnePlaceExitsTwo) {
+  const Json scene = sphereScene(101, [](int i) -> std::optional<Json> {
+    if (i == 0) return Json{5, 0, 0};
+    return std::nullopt;
+  });
+  const fs::path file = write("crowd.json", scene.dump());
+  expectBothRefuse(file, {file.string(), "bodies[1].position", "\"s1\"", "\"s2\"",
+                          "100 bodies"});
+}
+
+// Spread pseudo-randomly over a cube of side `side` (metres).
+std::optional<Json> inCube(int i, double side) {
+  return Json{side * ((i * 37) % 1000) / 1000.0, side * ((i * 91) % 1000) / 1000.0,
+              side * ((i * 53) % 997) / 997.0};
+}
+
 // A scene crowded beyond any packing, as one in millimetres read as metres: 17,000 spheres of
-// 1 cm within a millimetre. Both commands refuse it as bad input at once, naming the file and
-// `bodies`, and write nothing.
+// 1 cm within a millimetre. Refused at once, naming `bodies`.
 TEST_F(Cli, ASceneCrowdedBeyondAnyPackingExitsTwo) {
-  Json scene = {{"duration", 0.001}, {"time_step", 1e-4}, {"bodies", Json::array()}};
-  for (int i = 0; i < 17000; ++i)
-    scene["bodies"].push_back({{"name", "s" + std::to_string(i)},
-                               {"geometry", {{"type", "sphere"}, {"radius", 0.01}}},
-                               {"mass", 0.01},
-                               {"inertia", {4e-7, 4e-7, 4e-7}},
-                               {"position", {1e-3 * ((i * 37) % 1000) / 1000.0,
-                                             1e-3 * ((i * 91) % 1000) / 1000.0,
-                                             1e-3 * ((i * 53) % 997) / 997.0}}});
-  const fs::path file = write("crowded.json", scene.dump());
-  const fs::path out = dir_ / "out";
-  for (const bool simulating : {true, false}) {
-    SCOPED_TRACE(simulating ? "simulate" : "collide");
-    const Outcome r = simulating ? simulate(file, out) : scatter("collide " + quote(file));
-    EXPECT_EQ(r.status, 2) << r.err;
-    expectOneLine(r);
-    for (const std::string& part : {file.string() + ": bodies: ", std::string("17000 bodies"),
-                                    std::string("are the positions in metres?")})
-      EXPECT_NE(r.err.find(part), std::string::npos) << part << " in " << r.err;
-    EXPECT_TRUE(r.out.empty()) << r.out;
-    EXPECT_FALSE(fs::exists(out));
-  }
+  const fs::path file =
+      write("crowded.json", sphereScene(17000, [](int i) { return inCube(i, 1e-3); }).dump());
+  expectBothRefuse(file, {file.string() + ": bodies: ", "17000 bodies",
+                          "are the positions in metres?"});
 }
 
 // Bodies inside one another, at distinct centres and too few to crowd the grid: 1,500
 // spheres of 1 cm within a micrometre would make 1.1e6 contacts, past the bound of 2^20.
-// Both commands refuse the scene as bad input, naming the file and `bodies`.
 TEST_F(Cli, MoreContactsThanAnyPackingExitTwo) {
-  Json scene = {{"duration", 0.001}, {"time_step", 1e-4}, {"bodies", Json::array()}};
-  for (int i = 0; i < 1500; ++i)
-    scene["bodies"].push_back({{"name", "s" + std::to_string(i)},
-                               {"geometry", {{"type", "sphere"}, {"radius", 0.01}}},
-                               {"mass", 0.01},
-                               {"inertia", {4e-7, 4e-7, 4e-7}},
-                               {"position", {1e-6 * ((i * 37) % 1000) / 1000.0,
-                                             1e-6 * ((i * 91) % 1000) / 1000.0,
-                                             1e-6 * ((i * 53) % 997) / 997.0}}});
-  const fs::path file = write("inside.json", scene.dump());
-  const fs::path out = dir_ / "out";
-  for (const bool simulating : {true, false}) {
-    SCOPED_TRACE(simulating ? "simulate" : "collide");
-    const Outcome r = simulating ? simulate(file, out) : scatter("collide " + quote(file));
-    EXPECT_EQ(r.status, 2) << r.err;
-    expectOneLine(r);
-    for (const std::string& part : {file.string() + ": bodies: ", std::string("1500 bodies"),
-                                    std::string("placed inside one another")})
-      EXPECT_NE(r.err.find(part), std::string::npos) << part << " in " << r.err;
-    EXPECT_TRUE(r.out.empty()) << r.out;
-    EXPECT_FALSE(fs::exists(out));
-  }
+  const fs::path file =
+      write("inside.json", sphereScene(1500, [](int i) { return inCube(i, 1e-6); }).dump());
+  expectBothRefuse(file, {file.string() + ": bodies: ", "1500 bodies",
+                          "placed inside one another"});
 }
 
 TEST_F(Cli, MissingAndUnreadableFilesExitTwo) {
