@@ -178,9 +178,9 @@ class CollisionService {
   // service (several services may run at once).
   std::vector<Contact> findContacts(std::span<const BodyState> states,
                                     HierarchyCounters* counters = nullptr) const;
-  // The same into `contacts` (replaced), reusing its capacity. If it throws (a crowd at one
-  // centre, CoincidentBodiesError; an allocation), `contacts` is left empty, not holding a
-  // previous call's contacts.
+  // The same into `contacts` (replaced), reusing its capacity. If it throws (a crowded scene:
+  // CoincidentBodiesError, CrowdedSceneError, TooManyContactsError; an allocation),
+  // `contacts` is left empty, not holding a previous call's contacts.
   void findContacts(std::span<const BodyState> states, std::vector<Contact>& contacts,
                     HierarchyCounters* counters = nullptr) const;
 
@@ -196,10 +196,10 @@ class CollisionService {
   // capacity. For a host that steps many times: a fresh report's arrays are fresh memory, a
   // page fault per 4 kB on first touch, and at 10^6 spheres (30 MB of contacts) those faults
   // took 20 of a step's 97 ms on the 2-core VM (docs/performance.md). If it throws, the
-  // report's contacts and impulses are left empty. A crowd at one centre
-  // (CoincidentBodiesError) is refused before any state is touched; an exception during the
-  // pair tests (an allocation failing) may leave the impulses of isolated contacts resolved
-  // before it in `states`.
+  // report's contacts and impulses are left empty. A crowd at one centre or a
+  // crowded grid (CoincidentBodiesError, CrowdedSceneError) is refused before any state is
+  // touched; TooManyContactsError, or an allocation failing during the pair tests, may leave
+  // in `states` the impulses of isolated contacts resolved before it.
   void collide(std::span<BodyState> states, CollisionReport& report);
 
   // Runs fn(begin, end) over the body ids [0, bodyCount()) in blocks, on the service's
