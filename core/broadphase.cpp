@@ -258,40 +258,35 @@ void GridBroadphase::build(CenterArray centers, RadiusArray radii, ThreadPool* p
 // too long is reported: cells in their order, which is a function of the input.
 void GridBroadphase::refuseCoincidentCrowds() {
   if (largestCell_ < kMaxCoincidentBodies) return;
-  const int normalCount = static_cast<int>(sortedId_.size());
   struct Entry {
     double x, y, z;
     int id;
     auto key() const { return std::tie(x, y, z, id); }
   };
   std::vector<Entry> cell;
-  for (int p = 0; p < normalCount;) {
-    int last = p + 1;
-    while (last < normalCount && sortedCell_[last] == sortedCell_[p]) ++last;
-    if (last - p >= kMaxCoincidentBodies) {
-      cell.clear();
-      for (int q = p; q < last; ++q) {
-        const Vec3 c = centers_[sortedId_[q]];
-        cell.push_back({c.x(), c.y(), c.z(), sortedId_[q]});
-      }
-      // -0.0 and 0.0 are one place: compared as doubles, not as bits.
-      std::sort(cell.begin(), cell.end(),
-                [](const Entry& a, const Entry& b) { return a.key() < b.key(); });
-      for (std::size_t r = 0; r < cell.size();) {
-        std::size_t end = r + 1;
-        while (end < cell.size() && cell[end].x == cell[r].x && cell[end].y == cell[r].y &&
-               cell[end].z == cell[r].z)
-          ++end;
-        if (end - r >= static_cast<std::size_t>(kMaxCoincidentBodies)) {  // sorted by id
-          dropChunks();
-          throw CoincidentBodiesError(static_cast<int>(end - r), cell[r].id, cell[r + 1].id,
-                                      Vec3(cell[r].x, cell[r].y, cell[r].z));
-        }
-        r = end;
-      }
+  forEachCellRun([&](int first, int last) {
+    if (last - first < kMaxCoincidentBodies) return;
+    cell.clear();
+    for (int q = first; q < last; ++q) {
+      const Vec3 c = centers_[sortedId_[q]];
+      cell.push_back({c.x(), c.y(), c.z(), sortedId_[q]});
     }
-    p = last;
-  }
+    // -0.0 and 0.0 are one place: compared as doubles, not as bits.
+    std::sort(cell.begin(), cell.end(),
+              [](const Entry& a, const Entry& b) { return a.key() < b.key(); });
+    for (std::size_t r = 0; r < cell.size();) {
+      std::size_t end = r + 1;
+      while (end < cell.size() && cell[end].x == cell[r].x && cell[end].y == cell[r].y &&
+             cell[end].z == cell[r].z)
+        ++end;
+      if (end - r >= static_cast<std::size_t>(kMaxCoincidentBodies)) {  // sorted by id
+        dropChunks();
+        throw CoincidentBodiesError(static_cast<int>(end - r), cell[r].id, cell[r + 1].id,
+                                    Vec3(cell[r].x, cell[r].y, cell[r].z));
+      }
+      r = end;
+    }
+  });
 }
 
 void GridBroadphase::dropChunks() {
@@ -306,44 +301,30 @@ void GridBroadphase::dropChunks() {
 void GridBroadphase::refuseCrowdedScene() {
   if (largestCell_ < kMaxCoincidentBodies) return;
   const int normalCount = static_cast<int>(sortedId_.size());
-  const std::int64_t row = dims_[0], layer = dims_[0] * dims_[1];
   const int* start = cellStart_.data();
   double tested = 0.0;  // exact: integers far below 2^53
   int fullest = 0, fullestAt = 0;
-  for (int p = 0; p < normalCount;) {
-    const int c = sortedCell_[p];
-    int last = p + 1;
-    while (last < normalCount && sortedCell_[last] == c) ++last;
-    const double k = last - p;
+  forEachCellRun([&](int first, int last) {
+    const int c = sortedCell_[first];
+    const double k = last - first;
     double forward = 0.0;
-    if (dense_) {
-      // The scan's runs (chunkCandidates): the next cell on the row, then three runs of three.
+    if (dense_) {  // the next cell on the row, then the three runs of three
       forward = start[c + 2] - start[c + 1];
-      for (const std::int64_t r : {c - 1 + row, c - 1 - row + layer, c - 1 + layer,
-                                   c - 1 + row + layer})
-        forward += start[r + 3] - start[r];
+      for (const std::int64_t r : forwardRunStarts(c)) forward += start[r + 3] - start[r];
     } else {
-      const Cell& own = table_[c];
-      const auto add = [&](std::int64_t dx, std::int64_t dy, std::int64_t dz) {
-        const int s = findCell(own.x + dx, own.y + dy, own.z + dz);
-        if (s >= 0) forward += table_[s].count;
-      };
-      add(1, 0, 0);
-      for (std::int64_t dx = -1; dx <= 1; ++dx) add(dx, 1, 0);
-      for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dx = -1; dx <= 1; ++dx) add(dx, dy, 1);
+      forEachForwardCell(table_[c], [&](int s) { forward += table_[s].count; });
     }
     tested += k * (k - 1.0) / 2.0 + k * forward;
-    if (last - p > fullest) {
-      fullest = last - p;
-      fullestAt = p;
+    if (last - first > fullest) {
+      fullest = last - first;
+      fullestAt = first;
     }
-    p = last;
-  }
+  });
   if (tested <= std::max(kMinTestedPairsRefused, kMaxTestedPairsPerBody * normalCount)) return;
   // The fullest cell's centre, from its coordinates (dense: offset by the layer of empty
   // cells around the grid).
   const int c = sortedCell_[fullestAt];
+  const std::int64_t row = dims_[0], layer = dims_[0] * dims_[1];
   Vec3 cell;
   if (dense_)
     cell = Vec3(static_cast<double>(c % row - 1), static_cast<double>((c / row) % dims_[1] - 1),
@@ -542,7 +523,6 @@ void GridBroadphase::chunkCandidates(int chunk, std::vector<BodyPair>& out) cons
   }
   const int begin = chunk * kBodiesPerChunk;
   const int end = std::min(static_cast<int>(sortedId_.size()), begin + kBodiesPerChunk);
-  const std::int64_t row = dims_[0], layer = dims_[0] * dims_[1];
   // `out` is grown ahead in large steps and cut back to `used` at the end, so a body's runs
   // are written through a pointer without a size check each.
   std::size_t used = out.size();
@@ -560,8 +540,7 @@ void GridBroadphase::chunkCandidates(int chunk, std::vector<BodyPair>& out) cons
       // with the next cell on its row; the row above (3 cells); the three rows of the layer
       // above (3 cells each).
       const int* start = cellStart_.data();
-      const std::int64_t r1 = c - 1 + row, r2 = c - 1 - row + layer, r3 = c - 1 + layer,
-                         r4 = c - 1 + row + layer;
+      const auto [r1, r2, r3, r4] = forwardRunStarts(c);
       const std::size_t length = static_cast<std::size_t>(
           (start[c + 2] - (p + 1)) + (start[r1 + 3] - start[r1]) + (start[r2 + 3] - start[r2]) +
           (start[r3 + 3] - start[r3]) + (start[r4 + 3] - start[r4]));
@@ -581,14 +560,8 @@ void GridBroadphase::chunkCandidates(int chunk, std::vector<BodyPair>& out) cons
         used += static_cast<std::size_t>(scanRange(first, last, sa, a, slot) - slot);
       };
       visit(p + 1, own.first + own.count);
-      const auto cell = [&](std::int64_t dx, std::int64_t dy, std::int64_t dz) {
-        const int s = findCell(own.x + dx, own.y + dy, own.z + dz);
-        if (s >= 0) visit(table_[s].first, table_[s].first + table_[s].count);
-      };
-      cell(1, 0, 0);
-      for (std::int64_t dx = -1; dx <= 1; ++dx) cell(dx, 1, 0);
-      for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dx = -1; dx <= 1; ++dx) cell(dx, dy, 1);
+      forEachForwardCell(own,
+                         [&](int s) { visit(table_[s].first, table_[s].first + table_[s].count); });
     }
     if (!large_.empty()) {
       BodyPair* slot = room(large_.size());

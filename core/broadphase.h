@@ -26,6 +26,7 @@
 // little while they are few.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <span>
@@ -214,6 +215,36 @@ class GridBroadphase {
   double buildDense(ThreadPool* pool);  // returns the sum of squared cell counts
   void buildHashed();
   BodyPair* scanRange(int first, int last, const SortedSphere& sa, int a, BodyPair* slot) const;
+  // The dense grid's forward neighbourhood of cell c beyond the cell and the next one on its
+  // row: the first cells of three runs of three (the row above, the three rows of the layer
+  // above). The hash table's: each of the 13 forward cells that is occupied, fn(its slot).
+  // What chunkCandidates scans, and what refuseCrowdedScene counts.
+  std::array<std::int64_t, 4> forwardRunStarts(std::int64_t c) const {
+    const std::int64_t row = dims_[0], layer = dims_[0] * dims_[1];
+    return {c - 1 + row, c - 1 - row + layer, c - 1 + layer, c - 1 + row + layer};
+  }
+  template <class F>
+  void forEachForwardCell(const Cell& own, F&& fn) const {
+    const auto cell = [&](std::int64_t dx, std::int64_t dy, std::int64_t dz) {
+      const int s = findCell(own.x + dx, own.y + dy, own.z + dz);
+      if (s >= 0) fn(s);
+    };
+    cell(1, 0, 0);
+    for (std::int64_t dx = -1; dx <= 1; ++dx) cell(dx, 1, 0);
+    for (std::int64_t dy = -1; dy <= 1; ++dy)
+      for (std::int64_t dx = -1; dx <= 1; ++dx) cell(dx, dy, 1);
+  }
+  // fn(first, last) for each cell's run [first, last) of the sorted bodies, in cell order.
+  template <class F>
+  void forEachCellRun(F&& fn) const {
+    const int count = static_cast<int>(sortedCell_.size());
+    for (int p = 0; p < count;) {
+      int last = p + 1;
+      while (last < count && sortedCell_[last] == sortedCell_[p]) ++last;
+      fn(p, last);
+      p = last;
+    }
+  }
   void refuseCoincidentCrowds();
   void refuseCrowdedScene();
   void dropChunks();  // before a refusal: no chunk is handed out
