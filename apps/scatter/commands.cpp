@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "apps/scatter/progress_bar.h"
@@ -100,11 +101,27 @@ int reportCoincidentBodies(const io::Scene& scene, const std::string& sceneFile,
   return kExitBadInput;
 }
 
-template <class Crowded>  // CrowdedSceneError or TooManyContactsError
-int reportCrowdedScene(const std::string& sceneFile, const Crowded& e) {
+int reportCrowdedScene(const std::string& sceneFile, const std::exception& e) {
   const io::InputError error(sceneFile, "bodies", "", e.what());
   reportError(error.what());
   return kExitBadInput;
+}
+
+// Runs `step` (the collision checks of a command); a crowded scene it meets is reported as
+// above and its exit status returned, else nothing.
+template <class Step>
+std::optional<int> refusingCrowds(const io::Scene& scene, const std::string& sceneFile,
+                                  Step&& step) {
+  try {
+    step();
+  } catch (const CoincidentBodiesError& e) {
+    return reportCoincidentBodies(scene, sceneFile, e);
+  } catch (const CrowdedSceneError& e) {
+    return reportCrowdedScene(sceneFile, e);
+  } catch (const TooManyContactsError& e) {
+    return reportCrowdedScene(sceneFile, e);
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -158,16 +175,13 @@ int simulate(const SimulateOptions& options) {
   settings.continuousCollision = scene.continuousCollision;
   SimulationResult result;
   try {
-    result = runSimulation(service, io::initialStates(scene), settings, observers);
-  } catch (const CoincidentBodiesError& e) {
-    progress.finish();
-    return reportCoincidentBodies(scene, options.scene, e);
-  } catch (const CrowdedSceneError& e) {
-    progress.finish();
-    return reportCrowdedScene(options.scene, e);
-  } catch (const TooManyContactsError& e) {
-    progress.finish();
-    return reportCrowdedScene(options.scene, e);
+    const std::optional<int> refused = refusingCrowds(scene, options.scene, [&] {
+      result = runSimulation(service, io::initialStates(scene), settings, observers);
+    });
+    if (refused) {
+      progress.finish();
+      return *refused;
+    }
   } catch (const SimulationError& e) {
     progress.finish();
     const std::string body = e.body >= 0 && e.body < static_cast<int>(scene.bodies.size())
@@ -193,15 +207,9 @@ int collide(const CollideOptions& options) {
   for (const io::SceneBody& b : scene.bodies) service.addBody(b.shape, b.mass, b.initial);
   const std::vector<BodyState> before = service.states();
   CollisionReport report;
-  try {
-    report = service.collide();
-  } catch (const CoincidentBodiesError& e) {
-    return reportCoincidentBodies(scene, options.scene, e);
-  } catch (const CrowdedSceneError& e) {
-    return reportCrowdedScene(options.scene, e);
-  } catch (const TooManyContactsError& e) {
-    return reportCrowdedScene(options.scene, e);
-  }
+  if (const std::optional<int> refused =
+          refusingCrowds(scene, options.scene, [&] { report = service.collide(); }))
+    return *refused;
   for (std::size_t i = 0; i < service.states().size(); ++i) {
     const BodyState& s = service.states()[i];
     if (!s.velocityInertial.allFinite() || !s.omegaBody.allFinite()) {
