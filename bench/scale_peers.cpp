@@ -20,7 +20,7 @@ namespace scatter::bench {
 namespace {
 
 // Pose set k of the scene into a method's states (the same bodies, in the same order).
-void copyPoseSet(const ScaleScene& scene, int poseSet, std::vector<BodyState>& states) {
+void copyPoseSet(const ScaleScene& scene, int poseSet, HostStates& states) {
   std::copy(scene.states[poseSet].begin(), scene.states[poseSet].end(), states.begin());
 }
 
@@ -41,9 +41,9 @@ ScatterStep::ScatterStep(const ScaleScene& scene, int n, const CollisionSettings
   service_ = std::make_unique<CollisionService>(settings);
   service_->reserveBodies(n);
   for (int i = 0; i < n; ++i) service_->addBody(scene.shape, scene.mass);
-  states_ = scene.states[1];
+  states_.assign(scene.states[1].begin(), scene.states[1].end());
   service_->collide(states_, report_);
-  states_ = scene.states[0];
+  copyPoseSet(scene, 0, states_);
   service_->collide(states_, report_);
   heapBytes_ = heapInUse() - heapBefore - states_.capacity() * sizeof(BodyState);
 }
@@ -110,7 +110,7 @@ FclStep<Manager>::FclStep(const ScaleScene& scene, int n) : scene_(scene) {
   pairs_.scene = &scene;
   pairs_.centers.resize(n);
   pairs_.states = &states_;
-  states_ = scene.states[0];
+  states_.assign(scene.states[0].begin(), scene.states[0].end());
   placeAll();
   manager_ = std::make_unique<Manager>();
   manager_->registerObjects(raw);
@@ -182,7 +182,7 @@ BulletStep::BulletStep(const ScaleScene& scene, int n) : scene_(scene) {
     }
     w.shape = std::move(compound);
   }
-  states_ = scene.states[0];
+  states_.assign(scene.states[0].begin(), scene.states[0].end());
   w.objects.reserve(n);
   for (int i = 0; i < n; ++i) {
     w.objects.push_back(std::make_unique<btCollisionObject>());

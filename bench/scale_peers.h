@@ -21,10 +21,16 @@
 
 #include "bench/scale_scene.h"
 #include "core/collision_service.h"
+#include "core/huge_page_allocator.h"
 
 namespace scatter::bench {
 
 std::size_t heapInUse();
+
+// Every method's own states, as a host at 10^6 bodies would keep them: on transparent huge
+// pages (core/huge_page_allocator.h; 112 MB of states read at random, a TLB miss a read on
+// 4 kB pages). The same for the peers, whose pair tests read them too.
+using HostStates = std::vector<BodyState, HugePageAllocator<BodyState>>;
 
 class ScatterStep {
  public:
@@ -36,14 +42,14 @@ class ScatterStep {
   void setHostOnServiceThreads(bool on) { hostOnServiceThreads_ = on; }
 
   CollisionService& service() { return *service_; }
-  std::vector<BodyState>& states() { return states_; }
+  HostStates& states() { return states_; }
   std::size_t heapBytes() const { return heapBytes_; }
   long contacts() const { return contacts_; }
   long impulses() const { return impulses_; }
 
  private:
   const ScaleScene& scene_;
-  std::vector<BodyState> states_;
+  HostStates states_;
   std::unique_ptr<CollisionService> service_;
   CollisionReport report_;  // reused from step to step, as a host would
   bool hostOnServiceThreads_ = false;
@@ -55,7 +61,7 @@ class ScatterStep {
 // after the broadphase, on bounding spheres formed in the update loop.
 struct PeerPairs {
   const ScaleScene* scene = nullptr;
-  const std::vector<BodyState>* states = nullptr;
+  const HostStates* states = nullptr;
   std::vector<Vec3> centers;
   long contacts = 0;
 
@@ -76,7 +82,7 @@ class FclStep {
   void placeAll();
 
   const ScaleScene& scene_;
-  std::vector<BodyState> states_;
+  HostStates states_;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects_;
   PeerPairs pairs_;
   std::unique_ptr<Manager> manager_;
@@ -104,7 +110,7 @@ class BulletStep {
   struct World;  // Bullet's objects (scale_peers.cpp), so this header needs no Bullet include
   void placeAll();
   const ScaleScene& scene_;
-  std::vector<BodyState> states_;
+  HostStates states_;
   std::unique_ptr<World> world_;
   std::size_t heapBytes_ = 0;
 };

@@ -5,6 +5,7 @@ add_library(scatter_core
   collision_service.cpp
   element_test.cpp
   host_integrator.cpp
+  huge_page_allocator.cpp
   impulse.cpp
   mass_properties.cpp
   mesh_body.cpp

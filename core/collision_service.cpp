@@ -13,6 +13,7 @@
 
 #include "core/broadphase.h"
 #include "core/element_test.h"
+#include "core/huge_page_allocator.h"
 #include "core/impulse.h"
 #include "core/near_pairs.h"
 #include "core/orientation_block.h"
@@ -77,7 +78,8 @@ struct CollisionService::Scratch {
     bool atOrigin;  // centred on the c.g.: the inertial centre is the position, no rotation
   };
   std::vector<TypeSphere> typeSpheres;
-  std::vector<InertialSphere> spheres;  // per body
+  // Per body; read at random in pass 1 (HugePageAllocator: 32 MB at 10^6 bodies).
+  std::vector<InertialSphere, HugePageAllocator<InertialSphere>> spheres;
   PairList pairList;
   int skinBodies = -1;  // the body count `skin` was found for
   double skin = 0.0;    // metres
@@ -125,7 +127,7 @@ struct CollisionService::Scratch {
   // Per thread, per body: its near pairs in pass 1 of a collide(), stopped at 2.
   std::vector<std::vector<std::uint8_t>> nearCounts;
   // Per body: the union-find's parents, then the impulse sweeps' stamps (collide()).
-  std::vector<int> changedAt;
+  std::vector<int, HugePageAllocator<int>> changedAt;
 
   ThreadPool* poolFor(int threads, int spinMicroseconds) {
     if (threads <= 1) return nullptr;
@@ -786,8 +788,8 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
   // last use), then the sweeps' stamps (each group sets its bodies' to 0 first: a group holds
   // whole islands, so no two groups share a body). Neither reads an entry it has not written.
   s.changedAt.resize(static_cast<std::size_t>(n));
-  std::vector<int>& parent = s.changedAt;
-  std::vector<int>& changedAt = s.changedAt;
+  auto& parent = s.changedAt;
+  auto& changedAt = s.changedAt;
   if (static_cast<int>(s.groups.size()) < groups) s.groups.resize(static_cast<std::size_t>(groups));
   for (int g = 0; g < groups; ++g) {
     Scratch::Group& group = s.groups[g];
