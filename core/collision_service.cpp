@@ -15,6 +15,7 @@
 #include "core/element_test.h"
 #include "core/huge_page_allocator.h"
 #include "core/impulse.h"
+#include "core/island_links.h"
 #include "core/near_pairs.h"
 #include "core/orientation_block.h"
 #include "core/pair_list.h"
@@ -126,7 +127,15 @@ struct CollisionService::Scratch {
   std::vector<AppliedImpulse> sortedImpulses;
   // Per thread, per body: its near pairs in pass 1 of a collide(), stopped at 2.
   std::vector<std::vector<std::uint8_t>> nearCounts;
-  // Per body: the union-find's parents, then the impulse sweeps' stamps (collide()).
+  // collide() with threads: per chunk, the step whose pass 2 has finished it (release), so
+  // thread 0 links its clustered contacts' islands while the other threads still test pairs.
+  std::unique_ptr<std::atomic<std::uint32_t>[]> chunkDone;
+  int chunkDoneCapacity = 0;
+  std::uint32_t stepStamp = 0;
+  int linkedChunks = 0;  // chunks [0, linkedChunks) are linked
+  bool parentsReset = false;
+  // Per body: the union-find's parents (core/island_links.h), then the impulse sweeps' stamps
+  // (collide()).
   std::vector<int, HugePageAllocator<int>> changedAt;
 
   ThreadPool* poolFor(int threads, int spinMicroseconds) {
@@ -245,6 +254,7 @@ ServiceMemory CollisionService::memory() const {
         s.spheres.capacity() * sizeof(InertialSphere) +
         s.pairList.scratchBytes() + s.chunks.capacity() * sizeof(Scratch::Chunk) +
         s.changedAt.capacity() * sizeof(int) +
+        static_cast<std::size_t>(s.chunkDoneCapacity) * sizeof(std::atomic<std::uint32_t>) +
         (s.contactsBefore.capacity() + s.sortStart.capacity()) * sizeof(int) +
         s.sortedImpulses.capacity() * sizeof(AppliedImpulse) +
         s.groups.capacity() * sizeof(Scratch::Group);
@@ -466,7 +476,7 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
     const Shape& shapeB;
     bool centredSpheres() const { return shapeA.isCentredSphere && shapeB.isCentredSphere; }
   };
-  parallel(chunkCount, [&](int k) {
+  const auto pass2 = [&](int k) {
     Scratch::Chunk& chunk = s.chunks[k];
     chunk.contacts.clear();
     std::vector<Contact>& found = direct ? contacts : chunk.contacts;
@@ -619,7 +629,52 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
       onePairAtATime();
     chunk.contactCount = static_cast<int>(found.size() - chunkBegin);
     contactsSoFar.fetch_add(chunk.contactCount, std::memory_order_relaxed);
-  });
+  };
+  // collide() with threads: thread 0 links the islands (core/island_links.h) of the chunks
+  // pass 2 has finished, in chunk order, after each chunk of its own; the pool's other threads
+  // meanwhile take its remaining chunks. The links are a serial pass over every clustered
+  // contact (one thread: a body's parent written by the other core would cost a line each);
+  // made after pass 2 they took 75 of a step's 1,300 us at 72,200 spheres on two threads.
+  const bool linkWhileTesting = withLevers && pool != nullptr;
+  const auto linkFinishedChunks = [&] {
+    int* parent = s.changedAt.data();
+    if (!s.parentsReset) {
+      std::fill(s.changedAt.begin(), s.changedAt.end(), -1);
+      s.parentsReset = true;
+    }
+    for (; s.linkedChunks < chunkCount &&
+           s.chunkDone[s.linkedChunks].load(std::memory_order_acquire) == s.stepStamp;
+         ++s.linkedChunks) {
+      const std::vector<Scratch::ClusteredContact>& list = s.chunks[s.linkedChunks].clustered;
+      for (std::size_t q = 0; q < list.size(); ++q) {
+        if (q + kPrefetchAhead < list.size()) {
+          const auto [a, b] = list[q + kPrefetchAhead].bodies;
+          __builtin_prefetch(parent + a, 1);
+          __builtin_prefetch(parent + b, 1);
+        }
+        linkIslands(parent, list[q].bodies.first, list[q].bodies.second);
+      }
+    }
+  };
+  if (linkWhileTesting) {
+    s.changedAt.resize(static_cast<std::size_t>(n));
+    if (s.chunkDoneCapacity < chunkCount) {
+      s.chunkDone = std::make_unique<std::atomic<std::uint32_t>[]>(static_cast<std::size_t>(chunkCount));
+      for (int k = 0; k < chunkCount; ++k) s.chunkDone[k].store(0, std::memory_order_relaxed);
+      s.chunkDoneCapacity = chunkCount;
+    }
+    if (++s.stepStamp == 0) s.stepStamp = 1;  // 0: never finished
+    s.linkedChunks = 0;
+    s.parentsReset = false;
+    pool->parallelForWithThread(chunkCount, [&](int k, int thread) {
+      pass2(k);
+      s.chunkDone[k].store(s.stepStamp, std::memory_order_release);
+      if (thread == 0) linkFinishedChunks();
+    });
+    linkFinishedChunks();  // every chunk is finished now
+  } else {
+    parallel(chunkCount, pass2);
+  }
   if (static_cast<double>(contactsSoFar.load()) > contactBound)
     throw TooManyContactsError(contactsSoFar.load(), n, contactBound);
 
@@ -763,9 +818,12 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
   // and different islands run on different threads. Islands are dealt to `groups` groups by
   // their smallest body id (a function of the contacts and the thread count; see groupOf).
   // The islands come from a union-find over the bodies, linked by index so that a root is its
-  // set's smallest id. (Its three passes on the pool took longer than one serial pass, 0.4
-  // against 0.3 ms for 11,000 contacts.) On one thread with few clustered contacts there is
-  // one group and no union-find: the whole group counts as one island.
+  // set's smallest id (core/island_links.h); with threads, thread 0 links them during pass 2
+  // (see findContactsWith), and deals them here. (Three passes on the pool took longer than
+  // one serial pass, 0.4 against 0.3 ms for 11,000 contacts; dealing by the thread that sweeps
+  // the islands, and linking as each chunk was joined, saved nothing at 72,200 spheres: each
+  // moved as many lines between the cores as it saved.) On one thread with few clustered
+  // contacts there is one group and no union-find: the whole group counts as one island.
   ThreadPool* pool = s.activePool;
   constexpr int kGroupsPerThread = 8;
   const int threads = pool ? pool->threadCount() : 1;
@@ -786,7 +844,8 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
   const bool byIsland = groups > 1 || clusteredCount > kIslandSweepsAbove;
   // One array per body serves two stages in turn: the union-find's parents (dealing is their
   // last use), then the sweeps' stamps (each group sets its bodies' to 0 first: a group holds
-  // whole islands, so no two groups share a body). Neither reads an entry it has not written.
+  // whole islands, so no two groups share a body). Neither reads an entry it has not written
+  // (with threads pass 2 reset every parent, see findContactsWith).
   s.changedAt.resize(static_cast<std::size_t>(n));
   auto& parent = s.changedAt;
   auto& changedAt = s.changedAt;
@@ -799,17 +858,6 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
     group.islandFirst.clear();
     group.islandNext.clear();
   }
-  // Path halving. While dealing, a root holds -2 - (the position of its island's last contact
-  // so far in its group), so a root is a body whose parent is itself or negative.
-  const auto findRoot = [&](int x) {
-    for (;;) {
-      const int up = parent[x];
-      if (up < 0 || up == x) return x;
-      const int upUp = parent[up];
-      if (upUp < 0 || upUp == up) return up;
-      x = parent[x] = upUp;
-    }
-  };
   // Each loop fetches the parents of the contact a few ahead (bodyB is anywhere in memory).
   const auto prefetchParents = [&](const std::vector<Scratch::ClusteredContact>& list,
                                    std::size_t q) {
@@ -820,34 +868,34 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
   };
   const bool spheresOnly = centredSpheresOnly();
   const auto dealIslands = [&] {
-    if (byIsland) {
+    // With threads pass 2 has linked them.
+    if (byIsland && !pool) {
       for (int k = 0; k < chunkCount; ++k) {
         const auto& list = s.chunks[k].clustered;
         for (std::size_t q = 0; q < list.size(); ++q) {
           prefetchParents(list, q);
           const auto [a, b] = list[q].bodies;
-          parent[a] = a;
-          parent[b] = b;
+          parent[a] = parent[b] = -1;
         }
       }
       for (int k = 0; k < chunkCount; ++k) {
         const auto& list = s.chunks[k].clustered;
         for (std::size_t q = 0; q < list.size(); ++q) {
           prefetchParents(list, q);
-          const auto [a, b] = list[q].bodies;
-          const int ra = findRoot(a), rb = findRoot(b);
-          if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+          linkIslands(parent.data(), list[q].bodies.first, list[q].bodies.second);
         }
       }
     }
+    // While dealing, a root holds -2 - (the position of its island's last contact so far in
+    // its group).
     for (int k = 0; k < chunkCount; ++k)
       for (std::size_t q = 0; q < s.chunks[k].clustered.size(); ++q) {
         if (byIsland) prefetchParents(s.chunks[k].clustered, q);
         const Scratch::ClusteredContact& contact = s.chunks[k].clustered[q];
-        const int root = byIsland ? findRoot(contact.bodies.first) : 0;
+        const int root = byIsland ? islandRoot(parent.data(), contact.bodies.first) : 0;
         Scratch::Group& group = s.groups[groupOf(root)];
         const int position = static_cast<int>(group.contacts.size());
-        const int last = !byIsland ? position - 1 : parent[root] < 0 ? -parent[root] - 2 : -1;
+        const int last = !byIsland ? position - 1 : -parent[root] - 2;
         if (last >= 0)
           group.islandNext[last] = position;
         else
@@ -862,7 +910,7 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
       }
   };
   // With threads the chunks still hold their contacts (without, pass 2 wrote them in place):
-  // joined first, each chunk on its own thread (see joinChunkContacts), then the union-find.
+  // joined first, each chunk on its own thread (see joinChunkContacts), then dealt.
   if (pool) joinChunkContacts(s, report.contacts, joinedCount, *pool);
   dealIslands();
   // A contact whose two bodies got no impulse since it was last found not approaching would
