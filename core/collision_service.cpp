@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -31,6 +32,9 @@ namespace {
 constexpr int kSphereBlock = 8192;
 
 constexpr int kAllPairsRows = 64;
+// Impulses in sweeps below this are put in order by rank (Scratch::SweepBits): a step's bits
+// are sweeps x contacts / 8 bytes a thread. A step with later ones is sorted by counting.
+constexpr int kRankedSweeps = 64;
 constexpr std::size_t kPrefetchAhead = 8;  // candidate pairs
 
 // Pass 2's per-pair steps are lambdas shared by its two loops (OrientationTestForm). Left to
@@ -101,6 +105,7 @@ struct CollisionService::Scratch {
     std::vector<AppliedImpulse> impulses;
     std::vector<ClusteredContact> clustered;
     int contactCount = 0;  // found by the chunk (in `contacts`, or in place without threads)
+    int joinedOn = 0;      // collide(): the thread that joined it
     int sweeps = 0;
     bool limitReached = false;
   };
@@ -119,11 +124,24 @@ struct CollisionService::Scratch {
     // positions island after island.
     std::vector<int> islandFirst, islandNext, islandOrder;
     std::vector<AppliedImpulse> impulses;
+    int sweptOn = 0;  // the thread that swept it
     int sweeps = 0;
     bool limitReached = false;
   };
   std::vector<Group> groups;
-  std::vector<int> sortStart;
+  // The impulses' places in (sweep, contact) order (collide()): per thread, for each sweep a
+  // bit per contact, set for the contacts that thread's chunks and groups gave an impulse in
+  // that sweep (a contact gets at most one a sweep); then, for all threads, the words ORed and
+  // the impulses before each word.
+  struct alignas(64) SweepBits {
+    std::vector<std::uint64_t> words;  // [sweep * wordsPerSweep + contact / 64]
+    int sweeps = 0;
+    bool tooManySweeps = false;  // an impulse in sweep kRankedSweeps or later
+  };
+  std::vector<SweepBits> sweepBits;
+  std::vector<std::uint64_t> rankWords;
+  std::vector<int> rankBefore;
+  std::vector<int> sortStart;  // past kRankedSweeps sweeps: a counting sort
   std::vector<AppliedImpulse> sortedImpulses;
   // Per thread, per body: its near pairs in pass 1 of a collide(), stopped at 2.
   std::vector<std::vector<std::uint8_t>> nearCounts;
@@ -259,6 +277,11 @@ ServiceMemory CollisionService::memory() const {
         s.sortedImpulses.capacity() * sizeof(AppliedImpulse) +
         s.groups.capacity() * sizeof(Scratch::Group);
     for (const std::vector<std::uint8_t>& counts : s.nearCounts) m.stepScratch += counts.capacity();
+    m.stepScratch += s.sweepBits.capacity() * sizeof(Scratch::SweepBits) +
+                     s.rankWords.capacity() * sizeof(std::uint64_t) +
+                     s.rankBefore.capacity() * sizeof(int);
+    for (const Scratch::SweepBits& bits : s.sweepBits)
+      m.stepScratch += bits.words.capacity() * sizeof(std::uint64_t);
     for (const Scratch::Group& g : s.groups)
       m.stepScratch += g.contacts.capacity() * sizeof(Scratch::ClusteredContact) +
                        g.evaluatedAt.capacity() * sizeof(int) +
@@ -810,6 +833,32 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
     report.impulses.clear();
     return;
   }
+  const std::size_t wordsPerSweep = joinedCount / 64 + 1;
+  const int bitSets = s.activePool ? s.activePool->threadCount() : 1;
+  if (static_cast<int>(s.sweepBits.size()) < bitSets)
+    s.sweepBits.resize(static_cast<std::size_t>(bitSets));
+  for (int t = 0; t < bitSets; ++t) {
+    s.sweepBits[t].words.clear();
+    s.sweepBits[t].sweeps = 0;
+    s.sweepBits[t].tooManySweeps = false;
+  }
+  // The impulses of a chunk or group on thread t: their bits set.
+  const auto markImpulses = [&](int t, const std::vector<AppliedImpulse>& impulses) {
+    Scratch::SweepBits& bits = s.sweepBits[t];
+    for (const AppliedImpulse& a : impulses) {
+      if (a.sweep >= kRankedSweeps) {
+        bits.tooManySweeps = true;
+        return;
+      }
+      if (a.sweep >= bits.sweeps) {
+        bits.sweeps = a.sweep + 1;
+        bits.words.resize(static_cast<std::size_t>(bits.sweeps) * wordsPerSweep, 0);
+      }
+      bits.words[static_cast<std::size_t>(a.sweep) * wordsPerSweep +
+                 static_cast<std::size_t>(a.contactIndex >> 6)] |= std::uint64_t{1}
+                                                                    << (a.contactIndex & 63);
+    }
+  };
   const int maxSweeps = settings_.maxSweeps;
   const double restitution = settings_.restitution;
 
@@ -911,7 +960,18 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
   };
   // With threads the chunks still hold their contacts (without, pass 2 wrote them in place):
   // joined first, each chunk on its own thread (see joinChunkContacts), then dealt.
-  if (pool) joinChunkContacts(s, report.contacts, joinedCount, *pool);
+  if (pool) {
+    report.contacts.resize(joinedCount);
+    pool->parallelForWithThread(chunkCount, [&](int k, int thread) {
+      Scratch::Chunk& chunk = s.chunks[k];
+      chunk.joinedOn = thread;
+      markImpulses(thread, chunk.impulses);
+      std::copy(chunk.contacts.begin(), chunk.contacts.end(),
+                report.contacts.begin() + contactsBefore[k]);
+    });
+  } else {
+    for (int k = 0; k < chunkCount; ++k) markImpulses(0, s.chunks[k].impulses);
+  }
   dealIslands();
   // A contact whose two bodies got no impulse since it was last found not approaching would
   // find the same S (the same bits: nothing it reads has changed), so a sweep after the first
@@ -987,17 +1047,19 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
       begin = end;
     }
   };
-  const auto sweepGroup = [&](int g) {
+  const auto sweepGroup = [&](int g, int thread) {
     Scratch::Group& group = s.groups[g];
     if (spheresOnly)
       sweepIslands(group, group.sphereLevers);
     else
       sweepIslands(group, group.levers);
+    group.sweptOn = thread;
+    markImpulses(thread, group.impulses);
   };
   if (pool)
-    pool->parallelFor(groups, sweepGroup);
+    pool->parallelForWithThread(groups, sweepGroup);
   else
-    sweepGroup(0);
+    sweepGroup(0, 0);
 
   int sweeps = 1;  // sweep 0 always runs
   bool limitReached = false;
@@ -1011,32 +1073,76 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
   }
   report.sweeps = sweeps;
 
-  // (sweep, contact) order, the order of one loop over every contact: a counting sort by
-  // contact, then a stable one by sweep. (A contact's impulses all come from one chunk or one
-  // group, in sweep order.)
-  const int contactCount = static_cast<int>(report.contacts.size());
-  std::vector<int>& start = s.sortStart;
+  // (sweep, contact) order, the order of one loop over every contact. A contact gets at most
+  // one impulse a sweep, so the place of the impulse of contact c in sweep w is the number of
+  // impulses in sweeps before w and of contacts before c in sweep w: the rank of bit (w, c)
+  // among all threads' bits. Each thread then places the impulses of the chunks it joined and
+  // the groups it swept (one thread sorting them all by counting read half of them from the
+  // other core: 83 us of a 1.25 ms step at 72,200 spheres on two threads).
   std::size_t impulseCount = 0;
-  start.assign(static_cast<std::size_t>(contactCount) + 1, 0);
-  const auto eachSource = [&](auto&& fn) {
-    for (int k = 0; k < chunkCount; ++k) fn(s.chunks[k].impulses);
-    for (int g = 0; g < groups; ++g) fn(s.groups[g].impulses);
-  };
-  eachSource([&](const std::vector<AppliedImpulse>& from) {
-    impulseCount += from.size();
-    for (const AppliedImpulse& a : from) ++start[a.contactIndex + 1];
-  });
-  for (int k = 0; k < contactCount; ++k) start[k + 1] += start[k];
-  std::vector<AppliedImpulse>& byContact = s.sortedImpulses;
-  byContact.resize(impulseCount);
-  eachSource([&](const std::vector<AppliedImpulse>& from) {
-    for (const AppliedImpulse& a : from) byContact[start[a.contactIndex]++] = a;
-  });
-  start.assign(static_cast<std::size_t>(sweeps) + 1, 0);
-  for (const AppliedImpulse& a : byContact) ++start[a.sweep + 1];
-  for (int w = 0; w < sweeps; ++w) start[w + 1] += start[w];
+  for (int k = 0; k < chunkCount; ++k) impulseCount += s.chunks[k].impulses.size();
+  for (int g = 0; g < groups; ++g) impulseCount += s.groups[g].impulses.size();
   report.impulses.resize(impulseCount);
-  for (const AppliedImpulse& a : byContact) report.impulses[start[a.sweep]++] = a;
+  bool ranked = true;
+  for (int t = 0; t < bitSets; ++t) ranked &= !s.sweepBits[t].tooManySweeps;
+  if (ranked) {
+    const std::size_t words = static_cast<std::size_t>(sweeps) * wordsPerSweep;
+    s.rankWords.resize(words);
+    s.rankBefore.resize(words);
+    int placed = 0;
+    for (std::size_t i = 0; i < words; ++i) {
+      std::uint64_t word = 0;
+      for (int t = 0; t < bitSets; ++t)
+        if (i < s.sweepBits[t].words.size()) word |= s.sweepBits[t].words[i];
+      s.rankWords[i] = word;
+      s.rankBefore[i] = placed;
+      placed += std::popcount(word);
+    }
+    if (static_cast<std::size_t>(placed) != impulseCount)
+      throw std::logic_error("collide: two impulses of one contact in one sweep");
+    const auto place = [&](const std::vector<AppliedImpulse>& impulses) {
+      for (const AppliedImpulse& a : impulses) {
+        const std::size_t i = static_cast<std::size_t>(a.sweep) * wordsPerSweep +
+                              static_cast<std::size_t>(a.contactIndex >> 6);
+        const std::uint64_t below = (std::uint64_t{1} << (a.contactIndex & 63)) - 1;
+        report.impulses[static_cast<std::size_t>(s.rankBefore[i]) +
+                        static_cast<std::size_t>(std::popcount(s.rankWords[i] & below))] = a;
+      }
+    };
+    const auto placeOwn = [&](int t) {
+      for (int k = 0; k < chunkCount; ++k)
+        if (!pool || s.chunks[k].joinedOn == t) place(s.chunks[k].impulses);
+      for (int g = 0; g < groups; ++g)
+        if (!pool || s.groups[g].sweptOn == t) place(s.groups[g].impulses);
+    };
+    if (pool)
+      pool->parallelFor(threads, placeOwn);
+    else
+      placeOwn(0);
+  } else {
+    // A counting sort by contact, then a stable one by sweep. (A contact's impulses all come
+    // from one chunk or one group, in sweep order.)
+    const int contactCount = static_cast<int>(report.contacts.size());
+    std::vector<int>& start = s.sortStart;
+    start.assign(static_cast<std::size_t>(contactCount) + 1, 0);
+    const auto eachSource = [&](auto&& fn) {
+      for (int k = 0; k < chunkCount; ++k) fn(s.chunks[k].impulses);
+      for (int g = 0; g < groups; ++g) fn(s.groups[g].impulses);
+    };
+    eachSource([&](const std::vector<AppliedImpulse>& from) {
+      for (const AppliedImpulse& a : from) ++start[a.contactIndex + 1];
+    });
+    for (int k = 0; k < contactCount; ++k) start[k + 1] += start[k];
+    std::vector<AppliedImpulse>& byContact = s.sortedImpulses;
+    byContact.resize(impulseCount);
+    eachSource([&](const std::vector<AppliedImpulse>& from) {
+      for (const AppliedImpulse& a : from) byContact[start[a.contactIndex]++] = a;
+    });
+    start.assign(static_cast<std::size_t>(sweeps) + 1, 0);
+    for (const AppliedImpulse& a : byContact) ++start[a.sweep + 1];
+    for (int w = 0; w < sweeps; ++w) start[w + 1] += start[w];
+    for (const AppliedImpulse& a : byContact) report.impulses[start[a.sweep]++] = a;
+  }
   if (!limitReached) return;
 
   // The bound was reached: say whether something still approaches. The levers are formed

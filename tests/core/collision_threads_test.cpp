@@ -241,6 +241,29 @@ TEST(CollisionThreads, IsolatedContactsOnThreadsMatchThePlainSweeps) {
   }
 }
 
+// A row of touching equal spheres struck from its last body (the highest id): with CR = 1 each
+// sweep passes the blow one contact on, in (bodyA, bodyB) order, so the row takes a sweep a
+// contact, past the sweeps whose impulses are put in order by rank (64; later ones by counting),
+// on one thread and on three: the plain sweeps' impulses, in their order.
+TEST(CollisionThreads, ARowStruckFromItsLastBodyMatchesThePlainSweeps) {
+  const auto ball = makeChainShape(makeSingleSphere(0.1));
+  const int n = 100;
+  for (int threads : {1, 3}) {
+    SCOPED_TRACE(threads);
+    CollisionSettings settings;
+    settings.threads = threads;
+    settings.minBodiesForThreads = 1;
+    CollisionService service(settings);
+    std::vector<BodyState> states(n);
+    for (int i = 0; i < n; ++i) {
+      service.addBody(ball, testing::solidSphereMass(1.0, 0.1));
+      states[i].positionInertial = Vec3(0.199 * i, 0.0, 0.0);
+    }
+    states[n - 1].velocityInertial = Vec3(-1.0, 0.0, 0.0);
+    expectThePlainSweeps(service, states, n - 1, 0.0);
+  }
+}
+
 // Enough clustered contacts that one thread too resolves them island by island
 // (kIslandSweepsAbove), in one group, and three threads in 24: to the end or to a bound of 2
 // sweeps, the same impulses, in the same order, as the plain sweeps.
