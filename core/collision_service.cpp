@@ -721,12 +721,14 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
 // 72,200 spheres its chunks took 46 us against 16 (docs/performance.md, session 12). Resizing
 // from empty would have this thread write every element first, with the same effect.
 void CollisionService::joinChunkContacts(const Scratch& s, std::vector<Contact>& contacts,
-                                         std::size_t count, ThreadPool& pool) {
+                                         std::size_t count, ThreadPool& pool,
+                                         const std::function<void(int, int)>& alsoPerChunk) {
   contacts.resize(count);
   std::vector<std::size_t> offsets(static_cast<std::size_t>(s.chunksUsed) + 1, 0);
   for (int k = 0; k < s.chunksUsed; ++k)
     offsets[k + 1] = offsets[k] + static_cast<std::size_t>(s.chunks[k].contactCount);
-  pool.parallelFor(s.chunksUsed, [&](int k) {
+  pool.parallelForWithThread(s.chunksUsed, [&](int k, int thread) {
+    if (alsoPerChunk) alsoPerChunk(k, thread);
     const std::vector<Contact>& from = s.chunks[k].contacts;
     std::copy(from.begin(), from.end(), contacts.begin() + static_cast<std::ptrdiff_t>(offsets[k]));
   });
@@ -961,13 +963,9 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
   // With threads the chunks still hold their contacts (without, pass 2 wrote them in place):
   // joined first, each chunk on its own thread (see joinChunkContacts), then dealt.
   if (pool) {
-    report.contacts.resize(joinedCount);
-    pool->parallelForWithThread(chunkCount, [&](int k, int thread) {
-      Scratch::Chunk& chunk = s.chunks[k];
-      chunk.joinedOn = thread;
-      markImpulses(thread, chunk.impulses);
-      std::copy(chunk.contacts.begin(), chunk.contacts.end(),
-                report.contacts.begin() + contactsBefore[k]);
+    joinChunkContacts(s, report.contacts, joinedCount, *pool, [&](int k, int thread) {
+      s.chunks[k].joinedOn = thread;
+      markImpulses(thread, s.chunks[k].impulses);
     });
   } else {
     for (int k = 0; k < chunkCount; ++k) markImpulses(0, s.chunks[k].impulses);

@@ -246,9 +246,11 @@ class CollisionService {
                         std::span<BodyState> resolving, std::vector<Contact>& contacts,
                         bool deferJoin = false) const;
   // The chunks' contacts, in chunk order, as `contacts` (`count` of them in all), each chunk's
-  // copied on the pool thread that found them.
+  // copied on the pool thread that found them, where `alsoPerChunk(k, thread)` (if any) runs
+  // too.
   static void joinChunkContacts(const Scratch& s, std::vector<Contact>& contacts,
-                                std::size_t count, ThreadPool& pool);
+                                std::size_t count, ThreadPool& pool,
+                                const std::function<void(int, int)>& alsoPerChunk = {});
   // Throws std::invalid_argument unless there is one state per registered body.
   void requireOneStatePerBody(std::size_t stateCount) const;
   // Every body type a centred sphere: the clustered contacts keep CentredSpheresLevers, their
