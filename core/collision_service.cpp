@@ -65,6 +65,20 @@ void prefetchState(const BodyState& state) {
   prefetchLines<kWrite>(&state);
 }
 
+// Links the islands of a list of clustered contacts (core/island_links.h), fetching the
+// parents of the contact a few ahead (bodyB is anywhere in memory).
+template <class ClusteredList>
+void linkContactIslands(const ClusteredList& list, int* parent) {
+  for (std::size_t q = 0; q < list.size(); ++q) {
+    if (q + kPrefetchAhead < list.size()) {
+      const auto [a, b] = list[q + kPrefetchAhead].bodies;
+      __builtin_prefetch(parent + a, 1);
+      __builtin_prefetch(parent + b, 1);
+    }
+    linkIslands(parent, list[q].bodies.first, list[q].bodies.second);
+  }
+}
+
 }  // namespace
 
 // A step's buffers, kept between steps so a step of 10^6 bodies allocates nothing once warm,
@@ -667,17 +681,8 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
     }
     for (; s.linkedChunks < chunkCount &&
            s.chunkDone[s.linkedChunks].load(std::memory_order_acquire) == s.stepStamp;
-         ++s.linkedChunks) {
-      const std::vector<Scratch::ClusteredContact>& list = s.chunks[s.linkedChunks].clustered;
-      for (std::size_t q = 0; q < list.size(); ++q) {
-        if (q + kPrefetchAhead < list.size()) {
-          const auto [a, b] = list[q + kPrefetchAhead].bodies;
-          __builtin_prefetch(parent + a, 1);
-          __builtin_prefetch(parent + b, 1);
-        }
-        linkIslands(parent, list[q].bodies.first, list[q].bodies.second);
-      }
-    }
+         ++s.linkedChunks)
+      linkContactIslands(s.chunks[s.linkedChunks].clustered, parent);
   };
   if (linkWhileTesting) {
     s.changedAt.resize(static_cast<std::size_t>(n));
@@ -835,11 +840,12 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
     report.impulses.clear();
     return;
   }
+  ThreadPool* pool = s.activePool;
+  const int threads = pool ? pool->threadCount() : 1;
   const std::size_t wordsPerSweep = joinedCount / 64 + 1;
-  const int bitSets = s.activePool ? s.activePool->threadCount() : 1;
-  if (static_cast<int>(s.sweepBits.size()) < bitSets)
-    s.sweepBits.resize(static_cast<std::size_t>(bitSets));
-  for (int t = 0; t < bitSets; ++t) {
+  if (static_cast<int>(s.sweepBits.size()) < threads)
+    s.sweepBits.resize(static_cast<std::size_t>(threads));
+  for (int t = 0; t < threads; ++t) {
     s.sweepBits[t].words.clear();
     s.sweepBits[t].sweeps = 0;
     s.sweepBits[t].tooManySweeps = false;
@@ -875,9 +881,7 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
   // the islands, and linking as each chunk was joined, saved nothing at 72,200 spheres: each
   // moved as many lines between the cores as it saved.) On one thread with few clustered
   // contacts there is one group and no union-find: the whole group counts as one island.
-  ThreadPool* pool = s.activePool;
   constexpr int kGroupsPerThread = 8;
-  const int threads = pool ? pool->threadCount() : 1;
   const int groups = pool ? kGroupsPerThread * threads : 1;
   // An island goes to one of the groups of the thread whose share of the ids holds its root
   // (the pool runs groups [8 t, 8 t + 8) on thread t first, as it runs the bodies' blocks and
@@ -929,13 +933,7 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
           parent[a] = parent[b] = -1;
         }
       }
-      for (int k = 0; k < chunkCount; ++k) {
-        const auto& list = s.chunks[k].clustered;
-        for (std::size_t q = 0; q < list.size(); ++q) {
-          prefetchParents(list, q);
-          linkIslands(parent.data(), list[q].bodies.first, list[q].bodies.second);
-        }
-      }
+      for (int k = 0; k < chunkCount; ++k) linkContactIslands(s.chunks[k].clustered, parent.data());
     }
     // While dealing, a root holds -2 - (the position of its island's last contact so far in
     // its group).
@@ -1082,7 +1080,7 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
   for (int g = 0; g < groups; ++g) impulseCount += s.groups[g].impulses.size();
   report.impulses.resize(impulseCount);
   bool ranked = true;
-  for (int t = 0; t < bitSets; ++t) ranked &= !s.sweepBits[t].tooManySweeps;
+  for (int t = 0; t < threads; ++t) ranked &= !s.sweepBits[t].tooManySweeps;
   if (ranked) {
     const std::size_t words = static_cast<std::size_t>(sweeps) * wordsPerSweep;
     s.rankWords.resize(words);
@@ -1090,7 +1088,7 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
     int placed = 0;
     for (std::size_t i = 0; i < words; ++i) {
       std::uint64_t word = 0;
-      for (int t = 0; t < bitSets; ++t)
+      for (int t = 0; t < threads; ++t)
         if (i < s.sweepBits[t].words.size()) word |= s.sweepBits[t].words[i];
       s.rankWords[i] = word;
       s.rankBefore[i] = placed;
