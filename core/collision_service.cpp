@@ -118,14 +118,18 @@ struct CollisionService::Scratch {
     // the union-find).
     std::vector<AppliedImpulse> impulses;
     std::vector<ClusteredContact> clustered;
-    int contactCount = 0;  // found by the chunk (in `contacts`, or in place without threads)
+    int contactCount = 0;  // found by the chunk (in `contacts`, or in place if `direct`)
+    bool direct = false;   // pass 2 wrote its contacts in their places in the joined list
     int joinedOn = 0;      // collide(): the thread that joined it
     int sweeps = 0;
     bool limitReached = false;
   };
   std::vector<Chunk> chunks;
   int chunksUsed = 0;  // by the last findContacts
-  std::size_t lastContactCount = 0;  // of the last findContacts (the next one reserves it)
+  // Pass 2 on thread 0: chunks [0, directChunks) are `direct`, their contacts the first
+  // directContacts of the joined list.
+  int directChunks = 0;
+  std::size_t directContacts = 0;
   std::vector<int> contactsBefore;  // per chunk, during collide()
   struct alignas(64) Group {  // a group of islands of clustered contacts, during collide()
     // In contact order; (bodyA, bodyB) side by side is what the skip test of every sweep reads.
@@ -328,8 +332,17 @@ ThreadPool* CollisionService::stepPool() const {
 void CollisionService::forEachBodyBlock(ThreadPool* pool,
                                         const std::function<void(int, int)>& fn) const {
   const int n = bodyCount();
-  const int blocks = (n + kSphereBlock - 1) / kSphereBlock;
-  const auto block = [&](int k) { fn(k * kSphereBlock, std::min(n, (k + 1) * kSphereBlock)); };
+  // About kSphereBlock bodies each, and a whole number of blocks a thread: each thread's share
+  // of the blocks is then its share of the bodies. (9 blocks of 8192 for 72,200 bodies gave one
+  // of two threads 5 of them.)
+  const int threads = pool ? pool->threadCount() : 1;
+  const int blocks =
+      ((n + kSphereBlock - 1) / kSphereBlock + threads - 1) / threads * threads;
+  const auto block = [&](int k) {
+    const int begin = static_cast<int>(static_cast<long long>(n) * k / blocks);
+    const int end = static_cast<int>(static_cast<long long>(n) * (k + 1) / blocks);
+    if (begin < end) fn(begin, end);
+  };
   if (pool)
     pool->parallelFor(blocks, block);
   else
@@ -373,12 +386,6 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
   Scratch& s = scratch();
   ThreadPool* pool = stepPool();
   s.activePool = pool;
-  const auto parallel = [&](int count, const std::function<void(int)>& task) {
-    if (pool)
-      pool->parallelFor(count, task);
-    else
-      for (int k = 0; k < count; ++k) task(k);
-  };
 
   // Stage 1's data for every body: the inertial bounding sphere [1]. The rest of a body's
   // placement (rotation, cylinder, chain axis) is formed only for pairs that pass it.
@@ -490,13 +497,15 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
   const auto typeOf = [&](int body) {
     return oneType ? BodyType(types_[0]) : types_[typeOf_[body]];
   };
-  // One thread runs the chunks in order, so their contacts can go straight into `contacts`,
-  // in the order the join would give, without the copy (0.24 ms at 72,200 spheres).
-  const bool direct = pool == nullptr;
-  if (direct) {
-    contacts.clear();
-    contacts.reserve(s.lastContactCount + s.lastContactCount / 8);
-  }
+  // A chunk that thread 0 (the one thread, without a pool) runs when it has run every chunk
+  // before it, each of them direct, knows where its contacts go in the joined list: after
+  // theirs. It writes them there, over the elements kept from the last step (direct), whatever
+  // the other threads do. The pool makes that most of thread 0's chunks: it runs its block in
+  // order from chunk 0, and another thread takes one of them only once thread 0 has begun every
+  // chunk before it. Only the other chunks' contacts are copied in the join: on one thread that
+  // copy took 0.24 ms at 72,200 spheres, on two its thread-0 half 25 us.
+  s.directChunks = 0;
+  s.directContacts = 0;
   const bool spheresOnly = centredSpheresOnly();
   const bool orientationInBatches = on.orientationTest && orientationTestInBatches();
   // The contacts so far, chunk by chunk, against the bound of TooManyContactsError: whether
@@ -513,11 +522,13 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
     const Shape& shapeB;
     bool centredSpheres() const { return shapeA.isCentredSphere && shapeB.isCentredSphere; }
   };
-  const auto pass2 = [&](int k) {
+  const auto pass2 = [&](int k, int thread) SCATTER_NOINLINE_LAMBDA {
     Scratch::Chunk& chunk = s.chunks[k];
     chunk.contacts.clear();
-    std::vector<Contact>& found = direct ? contacts : chunk.contacts;
-    const std::size_t chunkBegin = found.size();
+    chunk.direct = thread == 0 && k == s.directChunks;  // s.direct*: thread 0's alone
+    std::vector<Contact>& found = chunk.direct ? contacts : chunk.contacts;
+    const std::size_t chunkBegin = chunk.direct ? s.directContacts : 0;
+    std::size_t next = chunkBegin;  // the place of the chunk's next contact in `found`
     chunk.levers.clear();
     chunk.sphereLevers.clear();
     chunk.impulses.clear();
@@ -525,6 +536,7 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
     chunk.sweeps = 0;
     chunk.limitReached = false;
     chunk.contactCount = 0;
+    if (chunk.direct) ++s.directChunks;
     if (static_cast<double>(contactsSoFar.load(std::memory_order_relaxed)) > contactBound) return;
     HierarchyCounters& counters = chunk.counters;
     const std::span<const BodyPair> near = chunk.near;
@@ -551,9 +563,13 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
                                  const Placement* a, const Placement* b) SCATTER_NOINLINE_LAMBDA {
       ++counters.element.pairsPassed;
       const Vec3 bToA = states[j].positionInertial - states[i].positionInertial;
-      const Contact& contact = found.emplace_back(
-          Contact{i, j, element.point, element.normal, element.depth, element.touchingPairs,
-                  fromB + bToA, fromB});
+      if (next < found.size())
+        found[next] = Contact{i, j, element.point, element.normal, element.depth,
+                              element.touchingPairs, fromB + bToA, fromB};
+      else
+        found.emplace_back(Contact{i, j, element.point, element.normal, element.depth,
+                                   element.touchingPairs, fromB + bToA, fromB});
+      const Contact& contact = found[next++];
       if (!withLevers) return;
       // b [24] of each body is its rotation's transpose.
       const ContactLever lever =
@@ -563,7 +579,7 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
               : contactLever(masses_[typeA.mass], a->rotation.transpose(), contact.armA,
                              masses_[typeB.mass], b->rotation.transpose(), contact.armB,
                              contact.normalInertial);
-      const int index = static_cast<int>(found.size() - chunkBegin) - 1;  // within the chunk
+      const int index = static_cast<int>(next - chunkBegin) - 1;  // within the chunk
       if (!inOneNearPair(i) || !inOneNearPair(j)) {
         chunk.clustered.push_back({index, {i, j}});
         if (spheresOnly)
@@ -664,7 +680,8 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
       inBlocks();
     else
       onePairAtATime();
-    chunk.contactCount = static_cast<int>(found.size() - chunkBegin);
+    chunk.contactCount = static_cast<int>(next - chunkBegin);
+    if (chunk.direct) s.directContacts = next;
     contactsSoFar.fetch_add(chunk.contactCount, std::memory_order_relaxed);
   };
   // collide() with threads: thread 0 links the islands (core/island_links.h) of the chunks
@@ -695,13 +712,15 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
     s.linkedChunks = 0;
     s.parentsReset = false;
     pool->parallelForWithThread(chunkCount, [&](int k, int thread) {
-      pass2(k);
+      pass2(k, thread);
       s.chunkDone[k].store(s.stepStamp, std::memory_order_release);
       if (thread == 0) linkFinishedChunks();
     });
     linkFinishedChunks();  // every chunk is finished now
+  } else if (pool) {
+    pool->parallelForWithThread(chunkCount, pass2);
   } else {
-    parallel(chunkCount, pass2);
+    for (int k = 0; k < chunkCount; ++k) pass2(k, 0);
   }
   if (static_cast<double>(contactsSoFar.load()) > contactBound)
     throw TooManyContactsError(contactsSoFar.load(), n, contactBound);
@@ -714,26 +733,38 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
   }
   counters.broadphase.pairsIn = static_cast<std::uint64_t>(n) * (n > 0 ? n - 1 : 0) / 2;
   s.chunksUsed = chunkCount;
-  s.lastContactCount = contactCount;
   if (countersOut) *countersOut = counters;
-  if (!direct && !deferJoin) joinChunkContacts(s, contacts, contactCount, *pool);
+  if (!pool)
+    contacts.resize(contactCount);  // every chunk was direct
+  else if (!deferJoin)
+    joinChunkContacts(s, contacts, contactCount, *pool);
 }
 
-// Each chunk's contacts are copied by the thread that runs the chunk in pass 2 (the pool gives
-// a chunk to the same thread in each pass), into the elements the vector kept from the last
-// step. Copied by one thread, the other thread's chunks were read on the far core, and each
-// line that core then wrote in the next step's pass 2 had to be taken back from this one: at
-// 72,200 spheres its chunks took 46 us against 16 (docs/performance.md, session 12). Resizing
-// from empty would have this thread write every element first, with the same effect.
+// The contacts of each chunk that pass 2 did not write in place (direct) are copied by the
+// thread that runs the chunk in pass 2 (the pool gives a chunk to the same thread in each
+// pass), into the elements the vector kept from the last step. Copied by one thread, the other
+// thread's chunks were read on the far core, and each line that core then wrote in the next
+// step's pass 2 had to be taken back from this one: at 72,200 spheres its chunks took 46 us
+// against 16 (docs/performance.md, session 12). Resizing from empty would have this thread
+// write every element first, with the same effect.
 void CollisionService::joinChunkContacts(const Scratch& s, std::vector<Contact>& contacts,
                                          std::size_t count, ThreadPool& pool,
-                                         const std::function<void(int, int)>& alsoPerChunk) {
+                                         const std::function<void(int, int)>& alsoPerChunk,
+                                         const std::function<void()>& alongside) {
   contacts.resize(count);
   std::vector<std::size_t> offsets(static_cast<std::size_t>(s.chunksUsed) + 1, 0);
   for (int k = 0; k < s.chunksUsed; ++k)
     offsets[k + 1] = offsets[k] + static_cast<std::size_t>(s.chunks[k].contactCount);
-  pool.parallelForWithThread(s.chunksUsed, [&](int k, int thread) {
+  // `alongside` is task 0, the first of thread 0's, whose chunks are mostly direct.
+  const int extra = alongside ? 1 : 0;
+  pool.parallelForWithThread(s.chunksUsed + extra, [&](int task, int thread) {
+    if (task < extra) {
+      alongside();
+      return;
+    }
+    const int k = task - extra;
     if (alsoPerChunk) alsoPerChunk(k, thread);
+    if (s.chunks[k].direct) return;
     const std::vector<Contact>& from = s.chunks[k].contacts;
     std::copy(from.begin(), from.end(), contacts.begin() + static_cast<std::ptrdiff_t>(offsets[k]));
   });
@@ -888,11 +919,26 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
   // the chunks of pass 2 in id order): where ids follow space, the island's states and levers
   // are then that thread's own. Dealt by root % groups, half the islands were swept on the
   // other core, whose reads and writes of states, levers and stamps each moved a line.
+  // The owner is root * threads / n; for up to kMaxOwnerBounds threads it is found by
+  // comparing with the first id of each thread's share, ceil(t n / threads), instead of a
+  // 64-bit division for every clustered contact.
+  static_assert((kGroupsPerThread & (kGroupsPerThread - 1)) == 0, "a power of two");
+  constexpr int kMaxOwnerBounds = 8;
+  int ownerFrom[kMaxOwnerBounds + 1] = {};
+  const bool ownerByBounds = threads <= kMaxOwnerBounds;
+  if (ownerByBounds)
+    for (int t = 1; t < threads; ++t)
+      ownerFrom[t] = static_cast<int>((static_cast<long long>(t) * n + threads - 1) / threads);
   const auto groupOf = [&](int root) {
     if (groups == 1) return 0;
-    const int owner = static_cast<int>(std::min<long long>(
-        threads - 1, static_cast<long long>(root) * threads / std::max(n, 1)));
-    return owner * kGroupsPerThread + root % kGroupsPerThread;
+    int owner = 0;
+    if (ownerByBounds) {
+      for (int t = 1; t < threads; ++t) owner += root >= ownerFrom[t];
+    } else {
+      owner = static_cast<int>(std::min<long long>(
+          threads - 1, static_cast<long long>(root) * threads / std::max(n, 1)));
+    }
+    return owner * kGroupsPerThread + (root & (kGroupsPerThread - 1));
   };
   std::size_t clusteredCount = 0;
   for (int k = 0; k < chunkCount; ++k) clusteredCount += s.chunks[k].clustered.size();
@@ -940,6 +986,8 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
     for (int k = 0; k < chunkCount; ++k)
       for (std::size_t q = 0; q < s.chunks[k].clustered.size(); ++q) {
         if (byIsland) prefetchParents(s.chunks[k].clustered, q);
+        if (q + 4 * kPrefetchAhead < s.chunks[k].clustered.size())
+          __builtin_prefetch(s.chunks[k].clustered.data() + q + 4 * kPrefetchAhead);
         const Scratch::ClusteredContact& contact = s.chunks[k].clustered[q];
         const int root = byIsland ? islandRoot(parent.data(), contact.bodies.first) : 0;
         Scratch::Group& group = s.groups[groupOf(root)];
@@ -958,17 +1006,22 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
           group.levers.push_back(&s.chunks[k].levers[q]);
       }
   };
-  // With threads the chunks still hold their contacts (without, pass 2 wrote them in place):
-  // joined first, each chunk on its own thread (see joinChunkContacts), then dealt.
+  // With threads the chunks that were not direct still hold their contacts: joined, each on
+  // its own thread (see joinChunkContacts), while thread 0, whose chunks were mostly direct,
+  // deals the islands. (Thread 0 dealing and then joining its chunks took 155-160 us against 48
+  // + 95 in sequence at 72,200 spheres.)
   if (pool) {
-    joinChunkContacts(s, report.contacts, joinedCount, *pool, [&](int k, int thread) {
-      s.chunks[k].joinedOn = thread;
-      markImpulses(thread, s.chunks[k].impulses);
-    });
+    joinChunkContacts(
+        s, report.contacts, joinedCount, *pool,
+        [&](int k, int thread) {
+          s.chunks[k].joinedOn = thread;
+          markImpulses(thread, s.chunks[k].impulses);
+        },
+        dealIslands);
   } else {
     for (int k = 0; k < chunkCount; ++k) markImpulses(0, s.chunks[k].impulses);
+    dealIslands();
   }
-  dealIslands();
   // A contact whose two bodies got no impulse since it was last found not approaching would
   // find the same S (the same bits: nothing it reads has changed), so a sweep after the first
   // skips it; only contacts next to an impulse are looked at again. Stamps, per group:

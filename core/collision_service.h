@@ -239,18 +239,21 @@ class CollisionService {
   // place, see joinChunkContacts); for collide(), `resolving` is the same states,
   // writable: then each contact's ContactLever is kept in the scratch, and a contact between
   // two bodies that have no other candidate is resolved on the spot (collide() resolves the
-  // rest). Without threads the chunks, run in order, write straight into `contacts`. With
-  // threads each chunk keeps its own, joined into `contacts` at the end, or, with
-  // `deferJoin`, left in the chunks (collide() joins them itself).
+  // rest). Without threads the chunks, run in order, write straight into `contacts`; with
+  // threads those of thread 0 up to the first it did not run do (`direct`), and each other
+  // chunk keeps its own, joined into `contacts` at the end, or, with `deferJoin`, left in the
+  // chunks (collide() joins them itself).
   void findContactsWith(std::span<const BodyState> states, HierarchyCounters* counters,
                         std::span<BodyState> resolving, std::vector<Contact>& contacts,
                         bool deferJoin = false) const;
   // The chunks' contacts, in chunk order, as `contacts` (`count` of them in all), each chunk's
-  // copied on the pool thread that found them, where `alsoPerChunk(k, thread)` (if any) runs
-  // too.
+  // that pass 2 did not write there copied on the pool thread that found them, where
+  // `alsoPerChunk(k, thread)` (if any) runs too; `alongside` (if any) runs meanwhile, as one
+  // more task.
   static void joinChunkContacts(const Scratch& s, std::vector<Contact>& contacts,
                                 std::size_t count, ThreadPool& pool,
-                                const std::function<void(int, int)>& alsoPerChunk = {});
+                                const std::function<void(int, int)>& alsoPerChunk = {},
+                                const std::function<void()>& alongside = {});
   // Throws std::invalid_argument unless there is one state per registered body.
   void requireOneStatePerBody(std::size_t stateCount) const;
   // Every body type a centred sphere: the clustered contacts keep CentredSpheresLevers, their
