@@ -62,6 +62,7 @@ target_compile_options(scatter_time_step_bench PRIVATE ${SCATTER_WARNINGS})
 # peer when libbullet-dev is installed), and the service's share of a host step.
 # Run them all, with the plot: scripts/bench-scale (see docs/performance.md).
 add_executable(scatter_scale_bench
+  core_round_trip.cpp
   poses.cpp
   scale_scene.cpp
   scale_peers.cpp
@@ -70,6 +71,14 @@ add_executable(scatter_scale_bench
 target_include_directories(scatter_scale_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(scatter_scale_bench PRIVATE scatter::scatter fcl benchmark::benchmark_main)
 target_compile_options(scatter_scale_bench PRIVATE ${SCATTER_WARNINGS})
+# The cost of moving cache lines between CPUs 0 and 1 (bench/cache_line_probe.cpp), which
+# decides what two threads gain on the 2-vCPU VM (docs/performance.md).
+# Run: build/bench/scatter_cache_line_probe
+find_package(Threads REQUIRED)
+add_executable(scatter_cache_line_probe core_round_trip.cpp cache_line_probe.cpp)
+target_include_directories(scatter_cache_line_probe PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(scatter_cache_line_probe PRIVATE Threads::Threads)
+target_compile_options(scatter_cache_line_probe PRIVATE ${SCATTER_WARNINGS})
 find_package(Bullet QUIET)
 find_path(SCATTER_BULLET_INCLUDE btBulletCollisionCommon.h PATH_SUFFIXES bullet)
 find_library(SCATTER_BULLET_COLLISION BulletCollision-float64)

@@ -19,12 +19,15 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <thread>
 #include <vector>
 
+#include "bench/core_round_trip.h"
 #include "bench/scale_peers.h"
 #include "bench/scale_scene.h"
 #include "core/collision_service.h"
 #include "core/host_integrator.h"
+#include "core/thread_pool.h"
 
 namespace scatter::bench {
 namespace {
@@ -36,6 +39,15 @@ void reportStep(benchmark::State& state, int n, std::size_t heapBytes, long cont
       n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["heap_per_body"] = static_cast<double>(heapBytes) / n;
   state.counters["contacts"] = static_cast<double>(contacts);
+}
+
+// round_trip_ns, round_trip_after_ns: a cache line's round trip between CPUs 0 and 1 just
+// before the timed steps and just after (bench/core_round_trip.h), which on the 2-vCPU VM says
+// which of its states the figures come from. Taken once the pool's threads have stopped polling
+// for work (ThreadPool::kDefaultSpin), so that none competes for a CPU with the probe.
+double idleRoundTripNs() {
+  std::this_thread::sleep_for(ThreadPool::kDefaultSpin * 3);
+  return coreRoundTripNs(0, 1, 20000);
 }
 
 long minorPageFaults() {
@@ -74,7 +86,9 @@ void stepScatter(benchmark::State& state, const ScaleScene& scene, bool hostOnSe
   ScatterStep method(scene, n, settings);
   method.setHostOnServiceThreads(hostOnServiceThreads);
   const std::int64_t rebuildsBefore = method.service().pairListRebuilds();
+  state.counters["round_trip_ns"] = idleRoundTripNs();
   runSteps(state, method);
+  state.counters["round_trip_after_ns"] = idleRoundTripNs();
   reportStep(state, n, method.heapBytes(), method.contacts());
   state.counters["impulses"] = static_cast<double>(method.impulses());
   state.counters["rebuilds_per_step"] =
@@ -198,6 +212,7 @@ void BM_Paired_Step(benchmark::State& state) {
   std::vector<std::vector<double>> seconds(methods);
   using Clock = std::chrono::steady_clock;
   int poseSet = 1, first = 0;
+  state.counters["round_trip_ns"] = idleRoundTripNs();
   for (auto _ : state) {
     for (std::size_t m = 0; m < methods; ++m) {
       const std::size_t k = (first + m) % methods;
@@ -223,6 +238,7 @@ void BM_Paired_Step(benchmark::State& state) {
   state.counters["fcl_array_ms"] = 1e3 * median(seconds[2]);
   state.counters["fcl_array_over_1t"] = medianRatio(2, 0);
   state.counters["speedup_2t"] = medianRatio(0, 1);
+  state.counters["round_trip_after_ns"] = idleRoundTripNs();
 #ifdef SCATTER_HAVE_BULLET
   state.counters["bullet_ms"] = 1e3 * median(seconds[3]);
   state.counters["bullet_over_1t"] = medianRatio(3, 0);

@@ -69,6 +69,14 @@ def ms(row):
     return row["real_time"] * scale
 
 
+def round_trips(row):
+    # The cache line's round trip between CPUs 0 and 1 before and after the run's steps
+    # (bench/core_round_trip.h): on the 2-vCPU VM, about 105 ns in its fast state and 320-440 in
+    # its slow one.
+    keys = [k for k in ("round_trip_ns", "round_trip_after_ns") if k in row]
+    return ", ".join(f"{row[k]:.0f}" for k in keys) if keys else "-"
+
+
 def markdown_table(out, title, columns, rows):
     out.append(f"\n{title}\n")
     out.append("| " + " | ".join(columns) + " |")
@@ -87,14 +95,14 @@ def tables(steps, overhead, paired):
             rows.append([body, f"{n:,}", g("scatter_1t_ms", "{:.2f}"), g("scatter_2t_ms", "{:.2f}"),
                          g("fcl_array_ms", "{:.1f}"), g("bullet_ms", "{:.1f}"),
                          g("fcl_array_over_1t", "{:.1f}x"), g("bullet_over_1t", "{:.1f}x"),
-                         g("speedup_2t", "{:.2f}x")])
+                         g("speedup_2t", "{:.2f}x"), round_trips(b)])
         markdown_table(out, "Side by side, step by step (BM_Paired_Step): medians of each iteration's ratio",
                        ["body", "N", "scatter 1t ms", "scatter 2t ms", "FCL Array ms", "Bullet ms",
-                        "FCL Array / 1t", "Bullet / 1t", "1t / 2t"], rows)
+                        "FCL Array / 1t", "Bullet / 1t", "1t / 2t", "round trip ns"], rows)
     for body in (0, 1):
         out.append(f"\n{BODIES[body]}: ms per step (ns per body), medians\n")
-        out.append("| N | " + " | ".join(lbl for _, lbl, _ in METHODS) + " | FCL Array / scatter 1t | Bullet / scatter 1t | 1t / 2t |")
-        out.append("|---" * (len(METHODS) + 4) + "|")
+        out.append("| N | " + " | ".join(lbl for _, lbl, _ in METHODS) + " | FCL Array / scatter 1t | Bullet / scatter 1t | 1t / 2t | round trip ns, 1t / 2t runs |")
+        out.append("|---" * (len(METHODS) + 5) + "|")
         for n in sorted(n for (b, n) in steps if b == body):
             row = steps[(body, n)]
             cells = []
@@ -106,7 +114,7 @@ def tables(steps, overhead, paired):
                     cells.append("-")
             def ratio(a, b):
                 return f"{ms(row[a]) / ms(row[b]):.1f}x" if a in row and b in row else "-"
-            out.append(f"| {n:,} | " + " | ".join(cells) + f" | {ratio('fcl_array', 'scatter/1')} | {ratio('bullet', 'scatter/1')} | {ratio('scatter/1', 'scatter/2')} |")
+            out.append(f"| {n:,} | " + " | ".join(cells) + f" | {ratio('fcl_array', 'scatter/1')} | {ratio('bullet', 'scatter/1')} | {ratio('scatter/1', 'scatter/2')} | {round_trips(row.get('scatter/1', {}))} / {round_trips(row.get('scatter/2', {}))} |")
         out.append(f"\n{BODIES[body]}: contacts found and heap bytes per body (scatter: service only; peers: their world)\n")
         out.append("| N | scatter contacts | scatter heap B/body | service B/body | FCL Array heap B/body | Bullet contacts (manifolds) | Bullet heap B/body |")
         out.append("|---|---|---|---|---|---|---|")
