@@ -113,9 +113,9 @@ struct CollisionService::Scratch {
                                        // lever lives only while it is resolved)
     std::vector<CentredSpheresLever> sphereLevers;  // instead, in a scene of centred spheres
     HierarchyCounters counters;
-    // collide(): the isolated contacts' impulses, and the other contacts (index within the
-    // chunk until collide() adds the contacts of the chunks before; bodies side by side, for
-    // the union-find).
+    // collide(): the isolated contacts' impulses (index within the chunk until collide()
+    // adds the contacts of the chunks before), and the other contacts (index within the
+    // chunk; bodies side by side, for the union-find).
     std::vector<AppliedImpulse> impulses;
     std::vector<ClusteredContact> clustered;
     int contactCount = 0;  // found by the chunk (in `contacts`, or in place if `direct`)
@@ -859,12 +859,8 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
   const int chunkCount = s.chunksUsed;
   std::vector<int>& contactsBefore = s.contactsBefore;  // per chunk: its first contact's index
   contactsBefore.assign(static_cast<std::size_t>(chunkCount) + 1, 0);
-  for (int k = 0; k < chunkCount; ++k) {
-    Scratch::Chunk& chunk = s.chunks[k];
-    contactsBefore[k + 1] = contactsBefore[k] + chunk.contactCount;
-    for (Scratch::ClusteredContact& c : chunk.clustered) c.index += contactsBefore[k];
-    for (AppliedImpulse& a : chunk.impulses) a.contactIndex += contactsBefore[k];
-  }
+  for (int k = 0; k < chunkCount; ++k)
+    contactsBefore[k + 1] = contactsBefore[k] + s.chunks[k].contactCount;
   const auto joinedCount = static_cast<std::size_t>(contactsBefore[chunkCount]);
   if (joinedCount == 0) {
     report.contacts.clear();
@@ -897,6 +893,12 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
                  static_cast<std::size_t>(a.contactIndex >> 6)] |= std::uint64_t{1}
                                                                     << (a.contactIndex & 63);
     }
+  };
+  // A chunk's contact indices are its own until these add the contacts of the chunks before:
+  // its impulses' on the thread that joins it, its clustered contacts' as they are dealt.
+  const auto joinImpulses = [&](int k, int thread) {
+    for (AppliedImpulse& a : s.chunks[k].impulses) a.contactIndex += contactsBefore[k];
+    markImpulses(thread, s.chunks[k].impulses);
   };
   const int maxSweeps = settings_.maxSweeps;
   const double restitution = settings_.restitution;
@@ -999,7 +1001,7 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
           group.islandFirst.push_back(position);
         if (byIsland) parent[root] = -position - 2;
         group.islandNext.push_back(-1);
-        group.contacts.push_back(contact);
+        group.contacts.push_back({contact.index + contactsBefore[k], contact.bodies});
         if (spheresOnly)
           group.sphereLevers.push_back(&s.chunks[k].sphereLevers[q]);
         else
@@ -1015,11 +1017,11 @@ void CollisionService::collideInto(std::span<BodyState> states, CollisionReport&
         s, report.contacts, joinedCount, *pool,
         [&](int k, int thread) {
           s.chunks[k].joinedOn = thread;
-          markImpulses(thread, s.chunks[k].impulses);
+          joinImpulses(k, thread);
         },
         dealIslands);
   } else {
-    for (int k = 0; k < chunkCount; ++k) markImpulses(0, s.chunks[k].impulses);
+    for (int k = 0; k < chunkCount; ++k) joinImpulses(k, 0);
     dealIslands();
   }
   // A contact whose two bodies got no impulse since it was last found not approaching would
