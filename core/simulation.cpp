@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <optional>
 #include <string>
 
@@ -52,14 +53,27 @@ void checkFinite(std::span<const BodyState> states, double time) {
   }
 }
 
-// Every body by h, noting the attitude integrator's limits.
+// Every body by h, noting the attitude integrator's limits. On the service's threads, in the
+// blocks of its bounding-sphere pass (CollisionService::parallelForBodies), so that each state
+// is in the cache of the thread that reads it next; a step of 72,200 spheres integrated on one
+// thread took 7 ms against the collision check's 1.2 (docs/performance.md, the collision
+// share). Each body's integration is its own, and the limits are a maximum and a count: the
+// same for any thread count.
 void advanceAll(const CollisionService& service, std::vector<BodyState>& states, const Vec3& gravity,
                 double h, TimeStepSafetyStats& stats) {
-  for (int i = 0; i < service.bodyCount(); ++i) {
-    stats.maxRotationPerStep = std::max(stats.maxRotationPerStep, states[i].omegaBody.norm() * h);
-    if (integrateBody(states[i], service.massProperties(i), gravity, h).substepLimitReached)
-      ++stats.substepLimitHits;
-  }
+  std::mutex merge;
+  service.parallelForBodies([&](int begin, int end) {
+    double maxRotation = 0.0;
+    std::int64_t limitHits = 0;
+    for (int i = begin; i < end; ++i) {
+      maxRotation = std::max(maxRotation, states[i].omegaBody.norm() * h);
+      if (integrateBody(states[i], service.massProperties(i), gravity, h).substepLimitReached)
+        ++limitHits;
+    }
+    const std::lock_guard lock(merge);
+    stats.maxRotationPerStep = std::max(stats.maxRotationPerStep, maxRotation);
+    stats.substepLimitHits += limitHits;
+  });
 }
 
 void noteRisks(const std::vector<TunnellingRisk>& risks, double stepStart, TimeStepSafetyStats& stats) {

@@ -32,8 +32,8 @@ int run(int argc, char** argv) {
                    "Bound on the sweeps of the impulse resolution loop per check (default 1000)")
       ->check(CLI::Range(1, std::numeric_limits<int>::max()));
   simulate->add_option("--threads", sim.threads,
-                   "Threads for the collision checks (default 1, 0: every core); results are "
-                   "the same for any count")
+                   "Threads for the collision checks and the bodies' motion (default 1, 0: "
+                   "every core); results are the same for any count")
       ->check(CLI::Range(0, 1024));
 
   CollideOptions col;

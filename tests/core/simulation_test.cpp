@@ -258,6 +258,49 @@ TEST(RunSimulation, ValidationAndNonFiniteStates) {
 // The host's record of its time-step limits: the largest |w| dt, the body steps beyond the
 // attitude integrator's substep limit (a body at 1e5 rad/s with dt = 1 ms: 100 rad a step),
 // and none of it for a calm run.
+// The integration runs on the service's threads (parallelForBodies): a run of 20,000 bodies
+// (three blocks) with collisions, some spinning past the attitude integrator's limit, gives
+// the same bits and the same limits for 1, 2 and 3 threads.
+TEST(RunSimulation, SameBitsForAnyThreadCount) {
+  const auto ball = makeChainShape(makeSingleSphere(0.05));
+  const auto rod = makeChainShape(makeSphereChain(rodSpheres()));
+  const auto run = [&](int threads) {
+    CollisionSettings collision;
+    collision.threads = threads;
+    collision.minBodiesForThreads = 0;
+    CollisionService service(collision);
+    testing::Random rng(77);
+    std::vector<BodyState> states;
+    for (int i = 0; i < 20000; ++i) {
+      service.addBody(i % 2 ? ball : rod, testing::randomMass(rng));
+      BodyState s = testing::randomState(rng, 12.0);
+      if (i % 997 == 0) s.omegaBody = Vec3(0, 0, 1e5);  // past the substep limit at 1e-3 s
+      states.push_back(s);
+    }
+    SimulationObserver none;
+    return runSimulation(service, states, SimulationSettings{4e-3, 1e-3, 0.0, Vec3(0, 0, -9.81)},
+                         none);
+  };
+  const SimulationResult one = run(1);
+  ASSERT_GT(one.impulses, 100);
+  ASSERT_GT(one.timeStepSafety.substepLimitHits, 0);
+  for (int threads : {2, 3}) {
+    SCOPED_TRACE(threads);
+    const SimulationResult many = run(threads);
+    EXPECT_EQ(many.impulses, one.impulses);
+    EXPECT_EQ(many.timeStepSafety.substepLimitHits, one.timeStepSafety.substepLimitHits);
+    EXPECT_EQ(many.timeStepSafety.maxRotationPerStep, one.timeStepSafety.maxRotationPerStep);
+    ASSERT_EQ(many.finalStates.size(), one.finalStates.size());
+    for (std::size_t i = 0; i < one.finalStates.size(); ++i) {
+      const BodyState &x = many.finalStates[i], &y = one.finalStates[i];
+      ASSERT_EQ(0, std::memcmp(x.positionInertial.data(), y.positionInertial.data(), 3 * sizeof(double))) << i;
+      ASSERT_EQ(0, std::memcmp(x.orientation.coeffs().data(), y.orientation.coeffs().data(), 4 * sizeof(double))) << i;
+      ASSERT_EQ(0, std::memcmp(x.velocityInertial.data(), y.velocityInertial.data(), 3 * sizeof(double))) << i;
+      ASSERT_EQ(0, std::memcmp(x.omegaBody.data(), y.omegaBody.data(), 3 * sizeof(double))) << i;
+    }
+  }
+}
+
 TEST(RunSimulation, RecordsTheAttitudeIntegratorsLimits) {
   CollisionService service;
   service.addBody(makeChainShape(makeSingleSphere(0.1)), testing::solidSphereMass(1.0, 0.1));
