@@ -5,9 +5,6 @@
 // move over modified). A two-thread step does all three: a chunk's contacts, levers and
 // spheres written by one thread are read by the other, and written again next step.
 // Run: build/bench/scatter_cache_line_probe   (about a second; prints one line per figure)
-#include <pthread.h>
-#include <sched.h>
-
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -24,10 +21,7 @@ using Clock = std::chrono::steady_clock;
 
 void onCpu(int cpu, const std::function<void()>& fn) {
   std::thread t([&] {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(cpu, &set);
-    pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+    scatter::bench::pinThisThreadTo(cpu);
     fn();
   });
   t.join();
@@ -70,5 +64,5 @@ int main() {
   std::printf("2 MB of stores on CPU 0 (medians of 5): %.0f us to its own lines, %.0f us to "
               "lines CPU 1 has read, %.0f us to lines CPU 1 wrote\n",
               median(own), median(readByOther), median(writtenByOther));
-  return sink == 12345.0 ? 1 : 0;
+  return 0;
 }

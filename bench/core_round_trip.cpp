@@ -13,19 +13,12 @@
 namespace scatter::bench {
 namespace {
 
-bool pinTo(int cpu) {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  CPU_SET(cpu, &set);
-  return pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0;
-}
-
 // The counter on a line of its own: the other thread waits for odd values, this one for even.
 double oneRun(int cpuA, int cpuB, int roundTrips) {
   alignas(64) std::atomic<int> counter{0};
   std::atomic<bool> pinnedB{false}, failedB{false}, stop{false};
   std::thread other([&] {
-    if (!pinTo(cpuB)) {
+    if (!pinThisThreadTo(cpuB)) {
       failedB = true;
       return;
     }
@@ -43,7 +36,7 @@ double oneRun(int cpuA, int cpuB, int roundTrips) {
   }
   cpu_set_t before;
   pthread_getaffinity_np(pthread_self(), sizeof before, &before);
-  if (!pinTo(cpuA)) {
+  if (!pinThisThreadTo(cpuA)) {
     stop = true;
     other.join();
     return std::nan("");
@@ -63,6 +56,13 @@ double oneRun(int cpuA, int cpuB, int roundTrips) {
 }
 
 }  // namespace
+
+bool pinThisThreadTo(int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  return pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0;
+}
 
 double coreRoundTripNs(int cpuA, int cpuB, int roundTrips) {
   if (cpuA == cpuB || roundTrips < 5) return std::nan("");

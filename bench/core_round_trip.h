@@ -11,4 +11,7 @@ namespace scatter::bench {
 // be pinned (fewer CPUs, or an affinity mask that leaves them out).
 double coreRoundTripNs(int cpuA, int cpuB, int roundTrips);
 
+// Pins the calling thread to `cpu`; false where it cannot be.
+bool pinThisThreadTo(int cpu);
+
 }  // namespace scatter::bench
