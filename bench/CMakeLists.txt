@@ -79,6 +79,14 @@ add_executable(scatter_cache_line_probe core_round_trip.cpp cache_line_probe.cpp
 target_include_directories(scatter_cache_line_probe PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(scatter_cache_line_probe PRIVATE Threads::Threads)
 target_compile_options(scatter_cache_line_probe PRIVATE ${SCATTER_WARNINGS})
+# What two threads gain when they share nothing: the scale scene cut in two by space, each
+# half a one-thread service, both at once (bench/two_domain_probe.cpp, docs/performance.md).
+# Run: build/bench/scatter_two_domain_probe [bodies] [chains 0|1] [steps] [rounds]
+add_executable(scatter_two_domain_probe core_round_trip.cpp poses.cpp scale_scene.cpp
+                                        two_domain_probe.cpp)
+target_include_directories(scatter_two_domain_probe PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(scatter_two_domain_probe PRIVATE scatter::scatter Threads::Threads)
+target_compile_options(scatter_two_domain_probe PRIVATE ${SCATTER_WARNINGS})
 find_package(Bullet QUIET)
 find_path(SCATTER_BULLET_INCLUDE btBulletCollisionCommon.h PATH_SUFFIXES bullet)
 find_library(SCATTER_BULLET_COLLISION BulletCollision-float64)
@@ -132,4 +140,6 @@ if(SCATTER_BUILD_TESTS)
   scatter_bench_smoke(time_step scatter_time_step_bench ".")
   scatter_bench_smoke(canal scatter_canal_bench ".")
   scatter_bench_smoke(scale scatter_scale_bench "bodies:1000/")
+  add_test(NAME bench_smoke_two_domain_probe COMMAND scatter_two_domain_probe 3000 0 5 1)
+  set_tests_properties(bench_smoke_two_domain_probe PROPERTIES LABELS bench_smoke)
 endif()
