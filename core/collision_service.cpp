@@ -514,6 +514,13 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
   const double contactBound = std::max(settings_.contactsRefusedAtLeast,
                                        settings_.contactsPerBodyRefused * n);
   std::atomic<std::int64_t> contactsSoFar{0};
+  // Every contact is a near pair, so with no more near pairs than the bound the step cannot be
+  // refused, and isolated contacts are resolved as pass 2 finds them. With more, the step may
+  // be: they go with the clustered ones (an island each, the same evaluations), so that a
+  // refused step has changed no state.
+  std::size_t nearPairs = 0;
+  for (int k = 0; k < chunkCount; ++k) nearPairs += s.chunks[k].near.size();
+  const bool resolveIsolated = static_cast<double>(nearPairs) <= contactBound;
   // A near pair's bodies, as pass 2 reads them.
   struct PairBodies {
     int i, j;
@@ -580,7 +587,7 @@ void CollisionService::findContactsWith(std::span<const BodyState> states,
                              masses_[typeB.mass], b->rotation.transpose(), contact.armB,
                              contact.normalInertial);
       const int index = static_cast<int>(next - chunkBegin) - 1;  // within the chunk
-      if (!inOneNearPair(i) || !inOneNearPair(j)) {
+      if (!resolveIsolated || !inOneNearPair(i) || !inOneNearPair(j)) {
         chunk.clustered.push_back({index, {i, j}});
         if (spheresOnly)
           chunk.sphereLevers.push_back(withNormal(lever, contact.normalInertial));

@@ -114,7 +114,8 @@ inline constexpr std::size_t kIslandSweepsAbove = 16384;
 // crowd of bodies inside one another makes one for every pair: 6,000 spheres within a
 // micrometre make 1.8e7, each with its lever and impulses (about 700 bytes). Past the bound
 // (CollisionSettings::contactsPerBodyRefused, contactsRefusedAtLeast: 32 a body, at least
-// 2^20), pass 2 stops taking new chunks and the step is refused before the resolution.
+// 2^20), pass 2 stops taking new chunks and the step is refused before any state is changed
+// (a step with more near pairs than the bound defers its isolated contacts to the sweeps).
 class TooManyContactsError : public std::runtime_error {
  public:
   TooManyContactsError(std::int64_t contactsFound, int bodies, double bound);
@@ -196,9 +197,9 @@ class CollisionService {
   // capacity. For a host that steps many times: a fresh report's arrays are fresh memory, a
   // page fault per 4 kB on first touch, and at 10^6 spheres (30 MB of contacts) those faults
   // took 20 of a step's 97 ms on the 2-core VM (docs/performance.md). If it throws, the
-  // report's contacts and impulses are left empty. A crowd at one centre or a
-  // crowded grid (CoincidentBodiesError, CrowdedSceneError) is refused before any state is
-  // touched; TooManyContactsError, or an allocation failing during the pair tests, may leave
+  // report's contacts and impulses are left empty. A crowd at one centre, a crowded grid or
+  // too many contacts (CoincidentBodiesError, CrowdedSceneError, TooManyContactsError) is
+  // refused before any state is touched; an allocation failing during the pair tests may leave
   // in `states` the impulses of isolated contacts resolved before it.
   void collide(std::span<BodyState> states, CollisionReport& report);
 
@@ -239,7 +240,8 @@ class CollisionService {
   // place, see joinChunkContacts); for collide(), `resolving` is the same states,
   // writable: then each contact's ContactLever is kept in the scratch, and a contact between
   // two bodies that have no other candidate is resolved on the spot (collide() resolves the
-  // rest). Without threads the chunks, run in order, write straight into `contacts`; with
+  // rest; all of them where the near pairs outnumber TooManyContactsError's bound, so that a
+  // refused step changes no state). Without threads the chunks, run in order, write straight into `contacts`; with
   // threads those of thread 0 up to the first it did not run do (`direct`), and each other
   // chunk keeps its own, joined into `contacts` at the end, or, with `deferJoin`, left in the
   // chunks (collide() joins them itself).

@@ -359,13 +359,19 @@ TEST(CollisionThreads, ACrowdAtOneCentreIsRefusedUntouched) {
 // A crowd of bodies inside one another, at distinct centres (no CoincidentBodiesError) and
 // too few to crowd the grid: 300 spheres within a micrometre make 44,850 contacts. Past the
 // bound (here max(1,000, 0.1 a body)) the step is refused with TooManyContactsError on one
-// thread or two, and the report is left empty; under the default bound (32 a body, at least
-// 2^20) the same step runs and finds every pair.
+// thread or two, and the report is left empty, and every state as it was: bodies 0 and 3, two
+// balls far from the rest, touching and approaching, are an isolated contact in the first chunk,
+// which pass 2 would resolve before it reached the crowd. Under the default bound (32 a body,
+// at least 2^20) the same step runs, finds every pair and resolves that one.
 TEST(CollisionThreads, MoreContactsThanAnyPackingAreRefused) {
   Scene scene = mixedScene(5108, 3000, 1);
   Random rng(5109);
   for (int k = 0; k < 300; ++k)  // centred spheres (i % 3 == 0)
     scene.states[30 + 3 * k].positionInertial = Vec3(0.1, 0.2, 0.3) + rng.inBox(5e-7);
+  scene.states[0].positionInertial = Vec3(20.0, 0.0, 0.0);
+  scene.states[0].velocityInertial = Vec3(1.0, 0.0, 0.0);
+  scene.states[3].positionInertial = Vec3(20.19, 0.0, 0.0);
+  scene.states[3].velocityInertial = Vec3(-1.0, 0.0, 0.0);
   for (int threads : {1, 2}) {
     SCOPED_TRACE(threads);
     CollisionService strict = serviceFor(scene, threads);
@@ -388,9 +394,15 @@ TEST(CollisionThreads, MoreContactsThanAnyPackingAreRefused) {
     }
     EXPECT_TRUE(report.contacts.empty());
     EXPECT_TRUE(report.impulses.empty());
+    for (std::size_t i = 0; i < states.size(); ++i)
+      ASSERT_TRUE(sameState(states[i], scene.states[i])) << "body " << i;
     CollisionService plain = serviceFor(scene, threads);
     states = scene.states;
-    EXPECT_GE(plain.collide(states).contacts.size(), 44850u);
+    const CollisionReport all = plain.collide(states);
+    EXPECT_GE(all.contacts.size(), 44850u);
+    ASSERT_FALSE(all.impulses.empty());
+    EXPECT_EQ(all.impulses[0].bodyA, 0);
+    EXPECT_EQ(all.impulses[0].bodyB, 3);
   }
   CollisionSettings bad;
   bad.contactsPerBodyRefused = 0.0;
@@ -398,6 +410,40 @@ TEST(CollisionThreads, MoreContactsThanAnyPackingAreRefused) {
   bad.contactsPerBodyRefused = 32.0;
   bad.contactsRefusedAtLeast = std::nan("");
   EXPECT_THROW(CollisionService{bad}, std::invalid_argument);
+}
+
+// A bound between the contacts and the near pairs: the step may not be refused, so its isolated
+// contacts wait for the sweeps, each an island of its own; the report is the one of the default
+// bound, bit for bit, on one thread or three.
+TEST(CollisionThreads, IsolatedContactsDeferredUnderABoundGiveTheSameBits) {
+  const Scene scene = mixedScene(5110, 3000, 1);
+  for (int threads : {1, 3}) {
+    SCOPED_TRACE(threads);
+    CollisionService plain = serviceFor(scene, threads);
+    std::vector<BodyState> expectedStates = scene.states;
+    const CollisionReport expected = plain.collide(expectedStates);
+    const std::uint64_t nearPairs = expected.counters.relativeDistance.pairsPassed;
+    const std::size_t contacts = expected.contacts.size();
+    ASSERT_GT(nearPairs, contacts + 100);
+    // Impulses on contacts whose bodies touch nothing else: most are isolated contacts (their
+    // bodies in no other near pair), which the default bound resolves in pass 2.
+    std::vector<int> contactsOf(scene.states.size(), 0);
+    for (const Contact& c : expected.contacts) ++contactsOf[c.bodyA], ++contactsOf[c.bodyB];
+    std::size_t loneImpulses = 0;
+    for (const AppliedImpulse& a : expected.impulses)
+      loneImpulses += contactsOf[a.bodyA] == 1 && contactsOf[a.bodyB] == 1;
+    ASSERT_GT(loneImpulses, 10u);
+    CollisionSettings settings = plain.settings();
+    settings.contactsRefusedAtLeast = 0.5 * static_cast<double>(contacts + nearPairs);
+    settings.contactsPerBodyRefused = 1e-9;
+    CollisionService bounded(settings);
+    for (std::size_t i = 0; i < scene.states.size(); ++i)
+      bounded.addBody(scene.shapes[i], scene.masses[i]);
+    std::vector<BodyState> states = scene.states;
+    expectSameReport(bounded.collide(states), expected);
+    for (std::size_t i = 0; i < states.size(); ++i)
+      ASSERT_TRUE(sameState(states[i], expectedStates[i])) << "body " << i;
+  }
 }
 
 TEST(ThreadPool, RunsEveryTaskOnceAndRethrowsTheLowestFailure) {
