@@ -72,7 +72,7 @@ std::string crowdedMessage(double testedPairs, int bodies, int fullest, const Ve
 
 CrowdedSceneError::CrowdedSceneError(double testedPairs_, int bodies_, int fullestCellBodies_,
                                      const Vec3& fullestCellCenter_, double cellSize_)
-    : std::runtime_error(crowdedMessage(testedPairs_, bodies_, fullestCellBodies_,
+    : CrowdRefusedError(crowdedMessage(testedPairs_, bodies_, fullestCellBodies_,
                                         fullestCellCenter_, cellSize_)),
       testedPairs(testedPairs_),
       bodies(bodies_),
@@ -82,7 +82,7 @@ CrowdedSceneError::CrowdedSceneError(double testedPairs_, int bodies_, int fulle
 
 CoincidentBodiesError::CoincidentBodiesError(int count_, BodyId firstBody_, BodyId secondBody_,
                                              const Vec3& center_)
-    : std::runtime_error(coincidentMessage(count_, firstBody_, secondBody_, center_)),
+    : CrowdRefusedError(coincidentMessage(count_, firstBody_, secondBody_, center_)),
       count(count_),
       firstBody(firstBody_),
       secondBody(secondBody_),

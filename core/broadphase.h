@@ -137,6 +137,15 @@ inline bool boxesOverlap(const Vec3& ca, double ra, const Vec3& cb, double rb) {
 // of 10^4 bodies evenly.
 inline constexpr int kBodiesPerChunk = 1024;
 
+// A step refused because its scene is too crowded for bodies that do not pass through one
+// another (CoincidentBodiesError, CrowdedSceneError, TooManyContactsError), before any state
+// is changed: the common base for a host that handles them alike (a scene given in the wrong
+// units, bodies left at the origin or inside one another). what() says which and why.
+class CrowdRefusedError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // Bodies whose bounding spheres share one centre, bit for bit, this many or more: k of them
 // make k (k - 1) / 2 pairs, every one a contact, and no scene of bodies that do not pass
 // through one another has them (it takes nested shells). It is what a scene whose bodies
@@ -147,7 +156,7 @@ inline constexpr int kMaxCoincidentBodies = 64;
 // Thrown by GridBroadphase::build (so by the pair list and the collision service) for a crowd
 // of kMaxCoincidentBodies or more at one centre. Of the first such centre in cell order: how
 // many share it, the two smallest ids among them, and the centre (inertial, m).
-class CoincidentBodiesError : public std::runtime_error {
+class CoincidentBodiesError : public CrowdRefusedError {
  public:
   CoincidentBodiesError(int count, BodyId firstBody, BodyId secondBody, const Vec3& center);
   int count;
@@ -170,7 +179,7 @@ inline constexpr double kMinTestedPairsRefused = 0x1p24;
 // Thrown by GridBroadphase::build for such a scene: how many pairs the grid would test, among
 // how many bodies, and the fullest cell (the first in cell order): its bodies, its centre
 // (inertial, m) and its side (m).
-class CrowdedSceneError : public std::runtime_error {
+class CrowdedSceneError : public CrowdRefusedError {
  public:
   CrowdedSceneError(double testedPairs, int bodies, int fullestCellBodies,
                     const Vec3& fullestCellCenter, double cellSize);

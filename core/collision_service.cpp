@@ -183,7 +183,7 @@ struct CollisionService::Scratch {
 };
 
 TooManyContactsError::TooManyContactsError(std::int64_t contactsFound_, int bodies_, double bound_)
-    : std::runtime_error([&] {
+    : CrowdRefusedError([&] {
         char text[320];
         std::snprintf(text, sizeof text,
                       "%d bodies made more than %.0f contacts in one step (%lld found before "

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/body_state.h"
+#include "core/broadphase.h"
 #include "core/contact.h"
 #include "core/impulse.h"
 #include "core/mass_properties.h"
@@ -116,7 +117,7 @@ inline constexpr std::size_t kIslandSweepsAbove = 16384;
 // (CollisionSettings::contactsPerBodyRefused, contactsRefusedAtLeast: 32 a body, at least
 // 2^20), pass 2 stops taking new chunks and the step is refused before any state is changed
 // (a step with more near pairs than the bound defers its isolated contacts to the sweeps).
-class TooManyContactsError : public std::runtime_error {
+class TooManyContactsError : public CrowdRefusedError {
  public:
   TooManyContactsError(std::int64_t contactsFound, int bodies, double bound);
   std::int64_t contactsFound;  // by the chunks that ran: more than `bound`

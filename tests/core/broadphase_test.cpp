@@ -284,6 +284,7 @@ TEST(GridBroadphase, RefusesASceneCrowdedBeyondAnyPacking) {
         EXPECT_NE(std::string(e.what()).find("are the positions in metres?"), std::string::npos);
       }
       EXPECT_EQ(grid.chunkCount(), 0);
+      EXPECT_THROW(grid.build(s.centers, s.radii, p), CrowdRefusedError);  // the common base
     }
   }
   EXPECT_NO_THROW(GridBroadphase().build(crowd(5000, false).centers, crowd(5000, false).radii));

@@ -347,6 +347,7 @@ TEST(CollisionThreads, ACrowdAtOneCentreIsRefusedUntouched) {
       EXPECT_THROW(service.findContacts(states), CoincidentBodiesError);
       EXPECT_THROW(service.findContacts(states, contacts), CoincidentBodiesError);
       EXPECT_TRUE(contacts.empty());
+      EXPECT_THROW(service.collide(states, report), CrowdRefusedError);  // the common base
     }
     std::vector<BodyState> a = spread.states, b = spread.states;
     CollisionService fresh = serviceFor(spread, threads);
@@ -396,6 +397,7 @@ TEST(CollisionThreads, MoreContactsThanAnyPackingAreRefused) {
     EXPECT_TRUE(report.impulses.empty());
     for (std::size_t i = 0; i < states.size(); ++i)
       ASSERT_TRUE(sameState(states[i], scene.states[i])) << "body " << i;
+    EXPECT_THROW(strict.collide(states, report), CrowdRefusedError);  // the common base
     CollisionService plain = serviceFor(scene, threads);
     states = scene.states;
     const CollisionReport all = plain.collide(states);
