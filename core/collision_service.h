@@ -199,9 +199,9 @@ class CollisionService {
   // page fault per 4 kB on first touch, and at 10^6 spheres (30 MB of contacts) those faults
   // took 20 of a step's 97 ms on the 2-core VM (docs/performance.md). If it throws, the
   // report's contacts and impulses are left empty. A crowd at one centre, a crowded grid or
-  // too many contacts (CoincidentBodiesError, CrowdedSceneError, TooManyContactsError) is
-  // refused before any state is touched; an allocation failing during the pair tests may leave
-  // in `states` the impulses of isolated contacts resolved before it.
+  // too many contacts (CoincidentBodiesError, CrowdedSceneError, TooManyContactsError, each a
+  // CrowdRefusedError) is refused before any state is touched; an allocation failing during
+  // the pair tests may leave in `states` the impulses of isolated contacts resolved before it.
   void collide(std::span<BodyState> states, CollisionReport& report);
 
   // Runs fn(begin, end) over the body ids [0, bodyCount()) in blocks, on the service's
