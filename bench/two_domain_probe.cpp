@@ -178,7 +178,8 @@ bool halvesFindTheWholesContacts(const ScaleScene& scene, const Half (&halves)[2
 
 int main(int argc, char** argv) {
   const int n = argc > 1 ? std::atoi(argv[1]) : 72200;
-  const ScaleBody body = argc > 2 && std::atoi(argv[2]) != 0 ? ScaleBody::kChain : ScaleBody::kSphere;
+  const ScaleBody body =
+      argc > 2 && std::atoi(argv[2]) != 0 ? ScaleBody::kChain : ScaleBody::kSphere;
   const int steps = argc > 3 ? std::atoi(argv[3]) : 300;
   const int rounds = argc > 4 ? std::atoi(argv[4]) : 3;
   if (n < 2 || steps < 1 || rounds < 1) {

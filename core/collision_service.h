@@ -242,10 +242,10 @@ class CollisionService {
   // writable: then each contact's ContactLever is kept in the scratch, and a contact between
   // two bodies that have no other candidate is resolved on the spot (collide() resolves the
   // rest; all of them where the near pairs outnumber TooManyContactsError's bound, so that a
-  // refused step changes no state). Without threads the chunks, run in order, write straight into `contacts`; with
-  // threads those of thread 0 up to the first it did not run do (`direct`), and each other
-  // chunk keeps its own, joined into `contacts` at the end, or, with `deferJoin`, left in the
-  // chunks (collide() joins them itself).
+  // refused step changes no state). Without threads the chunks, run in order, write straight
+  // into `contacts`; with threads those of thread 0 up to the first it did not run do
+  // (`direct`), and each other chunk keeps its own, joined into `contacts` at the end, or,
+  // with `deferJoin`, left in the chunks (collide() joins them itself).
   void findContactsWith(std::span<const BodyState> states, HierarchyCounters* counters,
                         std::span<BodyState> resolving, std::vector<Contact>& contacts,
                         bool deferJoin = false) const;
